@@ -1,0 +1,309 @@
+"""Finite-strain plane-strain hyperelasticity on any 2D mesh with named boundaries.
+
+Formulations (physics.md §3):
+
+* ``"mixed"``: Taylor–Hood P2/P1 u–p with the perturbed Lagrangian
+  L(u, p) = ∫ [𝒲(I1) − μ ln J + p(J − 1) − p²/(2κ)] dX, locking-free as ν → 1/2;
+* ``"p1"``, ``"p2"``: displacement only, kept to show what locking costs.
+
+Loads are driven by one scalar load parameter t: every Dirichlet value is ``value + per_load·t``
+(mm) and every traction is ``per_load·t`` (MPa, nominal). The nonlinear problem is solved by
+PETSc SNES (Newton, backtracking line search, MUMPS LU); matrices, vectors and the solver are
+created once and reused. A step that does not converge raises `SolveError` after the state is
+restored; `ramp` cuts the step back and records the reason when it finally gives up.
+"""
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import ufl
+from mpi4py import MPI
+from petsc4py import PETSc
+
+import dolfinx.fem as fem
+import dolfinx.fem.petsc as fpetsc
+
+from . import compat as C
+from .errors import InputError, SolveError
+
+FORMULATIONS = ("mixed", "p1", "p2")
+
+
+@dataclass(frozen=True)
+class Dirichlet:
+    """u[component] = value + per_load·t on boundary group `boundary` (mm).
+    component None fixes both components to the same value."""
+
+    boundary: str
+    component: int | None
+    value: float = 0.0
+    per_load: float = 0.0
+
+
+@dataclass(frozen=True)
+class Traction:
+    """Nominal (dead) traction per_load·t, a vector in MPa, on boundary group `boundary`."""
+
+    boundary: str
+    per_load: tuple
+
+
+@dataclass
+class StepStats:
+    load: float
+    newton_iterations: int
+    cutbacks: int
+    wall_time: float
+
+
+class HyperelasticSolver:
+    """Stationary point of Π(u[, p]) = ∫ W dX − ∫ T·u dS under Dirichlet conditions."""
+
+    def __init__(self, domain, material, formulation="mixed", dirichlet=(), tractions=(),
+                 quadrature_degree=None, rtol=1e-10, atol=1e-10, max_iterations=25,
+                 petsc_prefix="hyper_"):
+        if formulation not in FORMULATIONS:
+            raise InputError("formulation", formulation, f"must be one of {FORMULATIONS}")
+        self.domain, self.material, self.formulation = domain, material, formulation
+        msh = domain.mesh
+        self.comm = msh.comm
+        if formulation == "mixed":
+            self.W = C.mixed_functionspace(msh, [("Lagrange", 2, (2,)), ("Lagrange", 1, None)])
+            self.V = self.W.sub(0)
+        else:
+            self.W = C.functionspace(msh, "Lagrange", 1 if formulation == "p1" else 2, (2,))
+            self.V = self.W
+        degree = 2 if formulation == "p1" else 4
+        self.quadrature_degree = quadrature_degree or degree
+        self.dx = ufl.dx(domain=msh, metadata={"quadrature_degree": self.quadrature_degree})
+        self.ds = ufl.Measure("ds", domain=msh, subdomain_data=domain.facet_tags,
+                              metadata={"quadrature_degree": self.quadrature_degree})
+
+        self.w = fem.Function(self.W, name="state")
+        if formulation == "mixed":
+            self.u, self.p = ufl.split(self.w)
+        else:
+            self.u, self.p = self.w, None
+        self.load = fem.Constant(msh, PETSc.ScalarType(0.0))
+
+        # energy, residual, Jacobian: the math as in physics.md
+        self.F = ufl.variable(ufl.Identity(2) + ufl.grad(self.u))
+        self.W_density = material.energy(self.F, self.p)
+        self.P = ufl.diff(self.W_density, self.F)
+        external = 0
+        for tr in tractions:
+            tag = domain.names.get(tr.boundary, (None, None))[1]
+            domain.facets(tr.boundary)  # validates the name
+            T = ufl.as_vector([PETSc.ScalarType(c) for c in tr.per_load])
+            external = external + self.load * ufl.dot(T, self.u) * self.ds(tag)
+        self.Pi = self.W_density * self.dx - external
+        test, trial = ufl.TestFunction(self.W), ufl.TrialFunction(self.W)
+        self.residual = ufl.derivative(self.Pi, self.w, test)
+        self.residual_form = fem.form(self.residual)
+        self.jacobian_form = fem.form(ufl.derivative(self.residual, self.w, trial))
+        self.energy_form = fem.form(self.Pi)
+
+        self._bc_specs = list(dirichlet)
+        self.bcs, self._bc_dofs, self._bc_values = [], {}, []
+        for spec in self._bc_specs:
+            comps = range(2) if spec.component is None else [spec.component]
+            for c in comps:
+                sub = self.V.sub(c)
+                dofs = fem.locate_dofs_topological(sub, 1, domain.facets(spec.boundary))
+                g = fem.Constant(msh, PETSc.ScalarType(spec.value))
+                self.bcs.append(fem.dirichletbc(g, dofs, sub))
+                self._bc_values.append((g, spec))
+                key = (spec.boundary, c)
+                self._bc_dofs[key] = np.concatenate([self._bc_dofs.get(key, []), dofs]).astype(np.int32)
+
+        self.A = fpetsc.create_matrix(self.jacobian_form)
+        self.b = fpetsc.create_vector(self.residual_form)
+        self.x = C.petsc_vec(self.w)
+        self.snes = PETSc.SNES().create(self.comm)
+        self.snes.setOptionsPrefix(petsc_prefix)
+        opts = PETSc.Options()
+        for k, v in {"snes_type": "newtonls", "snes_linesearch_type": "bt",
+                     "ksp_type": "preonly", "pc_type": "lu",
+                     "pc_factor_mat_solver_type": "mumps"}.items():
+            if not opts.hasName(petsc_prefix + k):   # PETSc options given by the user win
+                opts[petsc_prefix + k] = v
+        self.snes.setFromOptions()
+        self.snes.setFunction(self._assemble_residual, self.b)
+        self.snes.setJacobian(self._assemble_jacobian, self.A)
+        self.snes.setTolerances(rtol=rtol, atol=atol, stol=0.0, max_it=max_iterations)
+        self.snes.setConvergenceTest(self._converged)
+
+        self.timings = {"residual": 0.0, "jacobian": 0.0, "solve": 0.0, "steps": 0}
+        self._history = []    # last two converged (load, state) for the secant predictor
+        self._r0 = None
+        self.current_load = 0.0
+
+    # ---------------------------------------------------------------- PETSc callbacks
+    def _sync(self, x):
+        """Make the state Function hold x: the line search evaluates at its own work vectors."""
+        if x.handle != self.x.handle:
+            x.copy(self.x)
+        self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
+
+    def _assemble_residual(self, snes, x, b):
+        t0 = time.perf_counter()
+        self._sync(x)
+        with b.localForm() as bl:
+            bl.set(0.0)
+        fpetsc.assemble_vector(b, self.residual_form)
+        # lifting: where x misses the new boundary values, Newton's first step is the tangent
+        # predictor (interior and boundary move together) instead of a boundary-layer jump
+        fpetsc.apply_lifting(b, [self.jacobian_form], [self.bcs], x0=[self.x], **{C.SCALE_KW: -1.0})
+        b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+        fpetsc.set_bc(b, self.bcs, self.x, **{C.SCALE_KW: -1.0})
+        self.timings["residual"] += time.perf_counter() - t0
+
+    def _assemble_jacobian(self, snes, x, A, P):
+        t0 = time.perf_counter()
+        self._sync(x)
+        A.zeroEntries()
+        fpetsc.assemble_matrix(A, self.jacobian_form, bcs=self.bcs)
+        A.assemble()
+        self.timings["jacobian"] += time.perf_counter() - t0
+
+    def _converged(self, snes, it, norms):
+        """Converged when |F| <= rtol·|F_0| of this step or <= atol·|F| of the very first
+        step (the residual scale of the problem): the predictor makes |F_0| small already."""
+        xnorm, gnorm, fnorm = norms
+        if not np.isfinite(fnorm):
+            return PETSc.SNES.ConvergedReason.DIVERGED_FNORM_NAN
+        rtol, atol, _, max_it = snes.getTolerances()
+        if it == 0:
+            self._f0 = fnorm
+            if self._r0 is None:
+                self._r0 = fnorm if fnorm > 0 else 1.0
+        if fnorm <= atol * self._r0 or (it > 0 and fnorm <= rtol * self._f0):
+            return PETSc.SNES.ConvergedReason.CONVERGED_FNORM_ABS
+        if it > 0 and gnorm <= 1e-13 * xnorm:   # round-off floor: Newton cannot move x
+            return PETSc.SNES.ConvergedReason.CONVERGED_SNORM_RELATIVE
+        if it >= max_it:
+            return PETSc.SNES.ConvergedReason.DIVERGED_MAX_IT
+        return PETSc.SNES.ConvergedReason.ITERATING
+
+    # ---------------------------------------------------------------- solving
+    def set_load(self, t):
+        self.load.value = t
+        for g, spec in self._bc_values:
+            g.value = spec.value + spec.per_load * t
+
+    def _predict(self, t):
+        """Secant predictor from the last two converged states (it meets the new boundary
+        values, which are linear in t). Without history Newton's lifted first step is the
+        tangent predictor."""
+        if len(self._history) == 2:
+            (t0, x0), (t1, x1) = self._history
+            if t1 != t0:
+                s = (t - t1) / (t1 - t0)
+                self.x.array[:] = x1 + s * (x1 - x0)
+        self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
+
+    def solve(self, t):
+        """Solve at load t starting from the last converged state; returns Newton iterations.
+        On failure the last converged state is restored and SolveError is raised."""
+        saved = self.x.array.copy()
+        self.set_load(t)
+        self._predict(t)
+        t0 = time.perf_counter()
+        with np.errstate(all="ignore"):
+            self.snes.solve(None, self.x)
+        self.timings["solve"] += time.perf_counter() - t0
+        reason = self.snes.getConvergedReason()
+        its = self.snes.getIterationNumber()
+        ok = reason > 0 and np.all(np.isfinite(self.x.array))
+        min_J = self.min_jacobian() if ok else np.nan
+        if not ok or not min_J > 0:
+            self.x.array[:] = saved
+            self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
+            self.set_load(self.current_load)
+            why = (f"Newton did not converge ({_reason_name(reason)}, {its} iterations)"
+                   if not ok else f"element inversion: min det F = {min_J:.3g} <= 0")
+            raise SolveError(why, last_load=self.current_load)
+        self.current_load = t
+        self._history = (self._history + [(t, self.x.array.copy())])[-2:]
+        self.timings["steps"] += 1
+        return its
+
+    def ramp(self, targets, on_target=None, max_cutbacks=8, max_step=None):
+        """Solve at each load in `targets` in turn, subdividing steps that fail.
+
+        A failed step is halved up to `max_cutbacks` times in a row; then SolveError is raised
+        with the reason and the last converged load. `on_target(t, StepStats)` is called after
+        each target is reached. max_step caps the substep size (load units)."""
+        step = None
+        for target in targets:
+            t_start, cut, its_total = time.perf_counter(), 0, 0
+            while abs(target - self.current_load) > 1e-14 * max(1.0, abs(target)):
+                remaining = target - self.current_load
+                size = abs(remaining) if step is None else min(step, abs(remaining))
+                if max_step:
+                    size = min(size, max_step)
+                for attempt in range(max_cutbacks + 1):
+                    try:
+                        its_total += self.solve(self.current_load + np.sign(remaining) * size)
+                        break
+                    except SolveError as err:
+                        if attempt == max_cutbacks:
+                            raise SolveError(f"{err.reason}; gave up after {max_cutbacks} "
+                                             f"cut-backs (step {size:.3g})", self.current_load)
+                        size *= 0.5
+                        cut += 1
+                # grow again when Newton had it easy
+                step = size * (2.0 if self.snes.getIterationNumber() <= 4 else 1.0)
+            if on_target:
+                on_target(target, StepStats(target, its_total, cut, time.perf_counter() - t_start))
+
+    # ---------------------------------------------------------------- outputs
+    def reaction(self, boundary, component):
+        """Reaction force per unit depth (N/mm) on `boundary` in direction `component`, in
+        this model (no symmetry factor): the sum of the unconstrained residual over the
+        constrained dofs, i.e. the consistent nodal reaction."""
+        dofs = self._bc_dofs.get((boundary, component))
+        if dofs is None:
+            raise InputError("reaction boundary", (boundary, component),
+                             f"only Dirichlet boundaries have reactions: {sorted(self._bc_dofs)}")
+        r = fpetsc.assemble_vector(self.residual_form)
+        r.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+        n_owned = self.W.dofmap.index_map.size_local * self.W.dofmap.index_map_bs
+        owned = np.unique(dofs[dofs < n_owned])
+        local = float(np.sum(r.array[owned]))
+        r.destroy()
+        return self.comm.allreduce(local, op=MPI.SUM)
+
+    def energy(self):
+        """Π of the model (N·mm/mm = N, per unit depth)."""
+        return self.comm.allreduce(fem.assemble_scalar(self.energy_form), op=MPI.SUM)
+
+    def min_jacobian(self):
+        """Smallest det F over the quadrature points of the forms (where ln J is evaluated)."""
+        if not hasattr(self, "_J_expr"):
+            msh = self.domain.mesh
+            self._J_expr = fem.Expression(ufl.det(self.F), C.quadrature_points(self.quadrature_degree))
+            self._cells = np.arange(msh.topology.index_map(2).size_local, dtype=np.int32)
+        vals = C.expression_eval(self._J_expr, self.domain.mesh, self._cells)
+        local = float(vals.min()) if vals.size else np.inf
+        return self.comm.allreduce(local, op=MPI.MIN)
+
+    def displacement(self):
+        """The displacement as a collapsed Function (for output)."""
+        if self.formulation == "mixed":
+            return self.w.sub(0).collapse()
+        return self.w
+
+    def num_dofs(self):
+        im = self.W.dofmap.index_map
+        return im.size_global * self.W.dofmap.index_map_bs
+
+    def destroy(self):
+        for obj in (self.snes, self.A, self.b):
+            obj.destroy()
+
+
+def _reason_name(reason):
+    names = {v: k for k, v in vars(PETSc.SNES.ConvergedReason).items() if isinstance(v, int)}
+    return names.get(reason, str(reason))

@@ -1,0 +1,23 @@
+"""Exceptions of the solver package.
+
+`InputError` is raised for parameters that cannot make a valid problem; its message names the
+parameter, the bad value and the allowed range, so that the CLI can print it as it is.
+`SolveError` is raised when a nonlinear solve fails for good (after cut-backs); it carries the
+reason and the last converged load so that callers can record the failure as data.
+"""
+
+
+class InputError(ValueError):
+    """A parameter is out of its allowed range or unknown."""
+
+    def __init__(self, key, value, allowed):
+        self.key, self.value, self.allowed = key, value, allowed
+        super().__init__(f"invalid {key} = {value!r}: {allowed}")
+
+
+class SolveError(RuntimeError):
+    """A load step failed for good; `reason` says why, `last_load` is the last converged load."""
+
+    def __init__(self, reason, last_load=None):
+        self.reason, self.last_load = reason, last_load
+        super().__init__(f"solve failed: {reason} (last converged load: {last_load})")

@@ -1,0 +1,123 @@
+"""One J-curve case end to end: mesh → solve over λ → table + sidecar, written atomically.
+
+Output directory contents:
+  jcurve.csv   stretch, force (N/mm), G_H, G_V (N/mm), spreads, solver statistics per λ
+  jcurve.json  resolved parameters, versions, mesh statistics, timings, status
+  fields.xdmf  u (and p) at the last λ, only with output.fields = true
+A failed solve still writes both files: the rows up to the last converged λ and the status
+"failed" with its reason. Invalid input raises InputError before anything is written.
+"""
+
+import json
+import math
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+from mpi4py import MPI
+
+from . import config as cfgmod
+from .domain import Domain
+from .geometry import build_mesh
+from .layer import LayerJCurve, arm_tips
+from .provenance import versions
+
+COLUMNS = ["stretch", "force", "G_H", "G_V", "G_H_spread", "G_V_spread", "G_ratio",
+           "G_H_J_m2", "G_V_J_m2", "newton_iterations", "cutbacks", "wall_time"]
+
+
+def _row_dict(row, h, v, extra_tips):
+    gh = row.G[h.name].mean if h else math.nan
+    gv = row.G[v.name].mean if v else math.nan
+    d = {"stretch": row.stretch, "force": row.force, "G_H": gh, "G_V": gv,
+         "G_H_spread": row.G[h.name].spread if h else math.nan,
+         "G_V_spread": row.G[v.name].spread if v else math.nan,
+         "G_ratio": gh / gv if (h and v and gv != 0) else math.nan,
+         "G_H_J_m2": 1000.0 * gh, "G_V_J_m2": 1000.0 * gv,
+         "newton_iterations": row.newton_iterations, "cutbacks": row.cutbacks,
+         "wall_time": row.wall_time}
+    for tip in extra_tips:
+        d[f"G_{tip.name}"] = row.G[tip.name].mean
+        d[f"G_{tip.name}_spread"] = row.G[tip.name].spread
+    return d
+
+
+def run_jcurve(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM_WORLD):
+    """Run the case `given` (partial mapping) into `out_dir`; returns the sidecar dict."""
+    cfg = cfgmod.resolve_jcurve(given)
+    geom, mat, lams = cfgmod.geometry(cfg), cfgmod.material(cfg), cfgmod.stretches(cfg)
+    out_dir = Path(out_dir)
+    t_start = time.perf_counter()
+    work = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent)) if comm.rank == 0 else None
+    work = Path(comm.bcast(str(work) if work else None, root=0))
+    try:
+        mesh_stats = None
+        if mesh_path is None:
+            mesh_path = work / "mesh.msh"
+            if comm.rank == 0:
+                mesh_stats = build_mesh(geom, mesh_path)
+            mesh_stats = comm.bcast(mesh_stats, root=0)
+        domain = Domain.from_msh(mesh_path, comm)
+        stats = domain.statistics()
+        if mesh_stats:
+            stats.update({k: v for k, v in mesh_stats.items() if k not in stats})
+        sc = cfg["solver"]
+        case = LayerJCurve(geom, domain, mat, cfg["formulation"], domains=cfg["j_domains"],
+                           h_tip=geom.h_tip, rtol=sc["rtol"], atol=sc["atol"],
+                           max_iterations=sc["max_iterations"],
+                           quadrature_degree=sc["quadrature_degree"])
+        h, v = arm_tips(geom)
+        extra = [t for t in case.tips if t not in (h, v)]
+
+        def report(row):
+            if progress and comm.rank == 0:
+                d = _row_dict(row, h, v, extra)
+                progress(f"λ = {d['stretch']:.4f}  force = {d['force']:.5g} N/mm  "
+                         f"G_H = {d['G_H']:.4g}  G_V = {d['G_V']:.4g} N/mm  "
+                         f"Newton {d['newton_iterations']}  {d['wall_time']:.2f} s")
+
+        rows, failure = case.run(lams, progress=report, max_cutbacks=sc["max_cutbacks"])
+        table = [_row_dict(r, h, v, extra) for r in rows]
+        timings = dict(case.solver.timings)
+        if cfg["output"]["fields"]:
+            from . import compat as C
+            fields = [case.solver.displacement()]
+            fields[0].name = "u"
+            C.write_function_xdmf(work / "fields.xdmf", domain.mesh, fields)
+        ndofs = case.solver.num_dofs()
+        case.destroy()
+        sidecar = {
+            "kind": "jcurve", "status": "failed" if failure else "ok", "failure": failure,
+            "parameters": cfg, "material": mat.describe(), "model": geom.model,
+            "tips": [{"name": t.name, "point": list(t.point), "direction": list(t.direction),
+                      "symmetry_factor": t.symmetry_factor, "r_max": t.r_max} for t in case.tips],
+            "columns": COLUMNS + [c for t in extra for c in (f"G_{t.name}", f"G_{t.name}_spread")],
+            "units": {"stretch": "-", "force": "N/mm (per unit depth, full layer)",
+                      "G": "N/mm", "G_J_m2": "J/m^2", "spread": "(max-min)/|mean| over J domains",
+                      "wall_time": "s"},
+            "mesh": stats, "dofs": ndofs, "timings": timings,
+            "wall_time": time.perf_counter() - t_start, "versions": versions(),
+        }
+        if comm.rank == 0:
+            _write_csv(work / "jcurve.csv", sidecar["columns"], table)
+            (work / "jcurve.json").write_text(json.dumps(sidecar, indent=2, default=float))
+            if out_dir.exists():
+                shutil.rmtree(out_dir)
+            work.rename(out_dir)
+        comm.barrier()
+        return sidecar
+    finally:
+        if comm.rank == 0 and work.exists():
+            shutil.rmtree(work, ignore_errors=True)
+
+
+def _write_csv(path, columns, rows):
+    with open(path, "w") as f:
+        f.write(",".join(columns) + "\n")
+        for r in rows:
+            f.write(",".join(_fmt(r.get(c, math.nan)) for c in columns) + "\n")
+
+
+def _fmt(x):
+    return str(x) if isinstance(x, int) else f"{x:.10g}"

@@ -1,0 +1,87 @@
+"""The confined layer: boundary conditions of physics.md §1 and the J-curve G^H(λ), G^V(λ).
+
+Bottom plate fixed, top plate moved vertically by (λ − 1)H, bonded (u_x = 0 on both plates),
+lateral faces free. In the quarter model the mid-plane y = 0 and the centre line x = 0 are
+symmetry lines (their crack parts are traction-free); the top plate moves by (λ − 1)H/2. In the
+half model (cross-near-plate) the bottom plate is clamped and x = 0 is the symmetry line.
+The load parameter of the solver is t = λ − 1.
+"""
+
+import time
+from dataclasses import dataclass, field
+
+from .elasticity import Dirichlet, HyperelasticSolver
+from .errors import InputError, SolveError
+from .jintegral import DEFAULT_DOMAINS, JIntegral
+
+
+def layer_conditions(geom):
+    """Dirichlet conditions of the layer for geometry `geom` (load t = λ − 1)."""
+    if geom.model == "quarter":
+        return [Dirichlet("sym_x", 0), Dirichlet("sym_y", 1),
+                Dirichlet("top", 0), Dirichlet("top", 1, per_load=geom.H / 2.0)]
+    return [Dirichlet("bottom", None), Dirichlet("sym_x", 0),
+            Dirichlet("top", 0), Dirichlet("top", 1, per_load=geom.H)]
+
+
+def force_factor(geom):
+    """Model reaction → full-layer force per unit depth: the mirror image about x = 0."""
+    return 2.0
+
+
+@dataclass
+class JCurveRow:
+    stretch: float
+    force: float
+    G: dict = field(default_factory=dict)        # tip name -> JResult
+    newton_iterations: int = 0
+    cutbacks: int = 0
+    wall_time: float = 0.0
+
+
+def arm_tips(geom):
+    """The tips whose G is reported as G_H and G_V: (H tip, V tip towards the mid-plane)."""
+    tips = {t.name: t for t in geom.tips()}
+    h = tips.get("H")
+    v = tips.get("V", tips.get("V_down"))
+    return h, v
+
+
+class LayerJCurve:
+    """Solve the layer at increasing stretches and evaluate G at every tip."""
+
+    def __init__(self, geom, domain, material, formulation="mixed", domains=DEFAULT_DOMAINS,
+                 h_tip=None, **solver_options):
+        self.geom = geom
+        self.solver = HyperelasticSolver(domain, material, formulation,
+                                         dirichlet=layer_conditions(geom), **solver_options)
+        self.tips = geom.tips()
+        self.J = JIntegral(self.solver, self.tips, domains, h_tip=h_tip) if self.tips else None
+
+    def run(self, stretches, progress=None, max_cutbacks=8):
+        """Rows for each stretch; stops at the first stretch that fails for good and returns
+        (rows, failure) with failure None or {"reason", "last_stretch"}."""
+        for lam in stretches:
+            if lam < 1.0:
+                raise InputError("stretches", lam, "the J-curve supports λ >= 1 (tension) only")
+        rows, failure = [], None
+
+        def record(t, stats):
+            row = JCurveRow(stretch=1.0 + t, force=force_factor(self.geom) * self.solver.reaction("top", 1),
+                            G=self.J.evaluate() if self.J else {},
+                            newton_iterations=stats.newton_iterations, cutbacks=stats.cutbacks,
+                            wall_time=stats.wall_time)
+            rows.append(row)
+            if progress:
+                progress(row)
+
+        try:
+            self.solver.ramp([lam - 1.0 for lam in stretches], record, max_cutbacks=max_cutbacks)
+        except SolveError as err:
+            failure = {"reason": err.reason, "last_stretch": 1.0 + (err.last_load or 0.0)}
+        return rows, failure
+
+    def destroy(self):
+        if self.J:
+            self.J.destroy()
+        self.solver.destroy()

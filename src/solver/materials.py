@@ -1,0 +1,110 @@
+"""Stored-energy functions of the layer (physics.md §2), the one place that defines them.
+
+    W(F) = 𝒲(I1) − μ ln J + (κ/2)(J − 1)²,   I1 = F:F (+1 in plane strain),  J = det F
+
+with κ the *first Lamé constant*, κ = 2μν/(1 − 2ν) (not the bulk modulus). In the mixed u–p
+form the volumetric part is replaced by the perturbed Lagrangian p(J − 1) − p²/(2κ), whose
+stationary point p = κ(J − 1) gives W back. The elasticity solver, the J-integral and the phase
+field all take W (or W_mix) from here. Units: μ, κ in MPa, W in MPa = mJ/mm³.
+
+A new law is a subclass of `Material` with its own `psi_iso(I1)`.
+"""
+
+from dataclasses import dataclass
+
+import ufl
+
+from .errors import InputError
+
+
+@dataclass(frozen=True)
+class Material:
+    """Base class: compressible material with isochoric-like part 𝒲(I1) and shear modulus μ.
+
+    mu: initial shear modulus, MPa; nu: Poisson's ratio of the linearisation, in (−1, 0.5).
+    """
+
+    mu: float = 1.0
+    nu: float = 0.45
+
+    law = "abstract"
+
+    def __post_init__(self):
+        if not (self.mu > 0):
+            raise InputError("mu", self.mu, "the shear modulus must be > 0 (MPa)")
+        if not (-1.0 < self.nu < 0.5):
+            raise InputError("nu", self.nu, "Poisson's ratio must lie in the open range (-1, 0.5)")
+
+    @property
+    def kappa(self):
+        """First Lamé constant κ = 2μν/(1 − 2ν), MPa."""
+        return 2.0 * self.mu * self.nu / (1.0 - 2.0 * self.nu)
+
+    @property
+    def youngs_modulus(self):
+        """E = 2μ(1 + ν) of the linearised law, MPa."""
+        return 2.0 * self.mu * (1.0 + self.nu)
+
+    def psi_iso(self, I1):
+        """𝒲(I1), MPa. Works on UFL expressions and on floats."""
+        raise NotImplementedError
+
+    def invariants(self, F, plane_strain=True):
+        I1 = ufl.tr(F.T * F) + (1.0 if plane_strain else 0.0)
+        return I1, ufl.det(F)
+
+    def energy(self, F, p=None, plane_strain=True):
+        """W(F) (p None) or the mixed density W_mix(F, p), MPa."""
+        I1, J = self.invariants(F, plane_strain)
+        base = self.psi_iso(I1) - self.mu * ufl.ln(J)
+        if p is None:
+            return base + 0.5 * self.kappa * (J - 1.0) ** 2
+        return base + p * (J - 1.0) - p ** 2 / (2.0 * self.kappa)
+
+    def describe(self):
+        return {"law": self.law, "mu": self.mu, "nu": self.nu, "kappa": self.kappa}
+
+
+@dataclass(frozen=True)
+class NeoHookean(Material):
+    """𝒲 = μ/2 (I1 − 3)."""
+
+    law = "neo-hookean"
+
+    def psi_iso(self, I1):
+        return 0.5 * self.mu * (I1 - 3.0)
+
+
+@dataclass(frozen=True)
+class PowerLawI1(Material):
+    """Lopez-Pamies (2010) I1 power law ("Ogden, α" of the paper):
+    𝒲 = 3^(1−α)/(2α) μ (I1^α − 3^α); α = 1 is Neo-Hookean, initial shear modulus μ for any α."""
+
+    alpha: float = 1.0
+    law = "power-law-i1"
+
+    def __post_init__(self):
+        super().__post_init__()
+        if not (self.alpha > 0):
+            raise InputError("alpha", self.alpha, "the strain-stiffening exponent must be > 0")
+
+    def psi_iso(self, I1):
+        a = self.alpha
+        return 3.0 ** (1.0 - a) / (2.0 * a) * self.mu * (I1 ** a - 3.0 ** a)
+
+    def describe(self):
+        return {**super().describe(), "alpha": self.alpha}
+
+
+LAWS = {"neo-hookean": NeoHookean, "power-law-i1": PowerLawI1}
+
+
+def make_material(law="neo-hookean", mu=1.0, nu=0.45, alpha=None):
+    """Material from its law name and parameters (names as in config files)."""
+    if law not in LAWS:
+        raise InputError("material.law", law, f"must be one of {sorted(LAWS)}")
+    if law == "neo-hookean":
+        if alpha not in (None, 1, 1.0):
+            raise InputError("material.alpha", alpha, "only the power-law-i1 law takes alpha")
+        return NeoHookean(mu=mu, nu=nu)
+    return PowerLawI1(mu=mu, nu=nu, alpha=1.0 if alpha is None else alpha)

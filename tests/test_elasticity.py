@@ -1,0 +1,93 @@
+"""Homogeneous states have exact solutions: the solver, the reaction and the materials must hit them."""
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from helpers import rectangle_domain
+from solver.elasticity import Dirichlet, HyperelasticSolver, Traction
+from solver.errors import InputError
+from solver.materials import NeoHookean, PowerLawI1, make_material
+
+
+def uniaxial_plane_strain_stress(mat, lam):
+    """Nominal stress P22 of plane-strain uniaxial tension (P11 = 0) from the 1-D energy."""
+    mu, k, a = mat.mu, mat.kappa, getattr(mat, "alpha", 1.0)
+
+    def dpsi(I1):   # d𝒲/dI1
+        return 0.5 * mu * (I1 / 3.0) ** (a - 1.0)
+
+    def P(l1, l2):
+        I1, J = l1 ** 2 + l2 ** 2 + 1.0, l1 * l2
+        return (2 * dpsi(I1) * l1 - mu / l1 + k * (J - 1) * l2,
+                2 * dpsi(I1) * l2 - mu / l2 + k * (J - 1) * l1)
+
+    l1 = brentq(lambda l1: P(l1, lam)[0], 0.1, 3.0)
+    return P(l1, lam)[1]
+
+
+@pytest.mark.parametrize("formulation", ["mixed", "p1", "p2"])
+@pytest.mark.parametrize("mat", [NeoHookean(mu=1.0, nu=0.4995), PowerLawI1(mu=0.5, nu=0.3, alpha=4.0)],
+                         ids=["nh-0.4995", "powerlaw-a4"])
+def test_uniaxial_plane_strain_reaction(formulation, mat):
+    """Reaction on the top (per unit depth) = P22·L to 1e-8 relative, for λ up to 1.5."""
+    dom = rectangle_domain(L=2.0, H=1.0)
+    s = HyperelasticSolver(dom, mat, formulation,
+                           [Dirichlet("left", 0), Dirichlet("bottom", 1), Dirichlet("top", 1, per_load=1.0)])
+    got = []
+    s.ramp([0.05, 0.2, 0.5], lambda t, st: got.append((1 + t, s.reaction("top", 1))))
+    for lam, force in got:
+        assert force == pytest.approx(2.0 * uniaxial_plane_strain_stress(mat, lam), rel=1e-8)
+    s.destroy()
+
+
+def test_dead_traction_matches_displacement_control():
+    """A nominal traction P22 gives the stretch that produced it (Neumann path, NH)."""
+    mat = NeoHookean(mu=1.0, nu=0.3)
+    lam = 1.1
+    P22 = uniaxial_plane_strain_stress(mat, lam)
+    dom = rectangle_domain(L=1.0, H=1.0, nx=4, ny=4)
+    s = HyperelasticSolver(dom, mat, "p2", [Dirichlet("left", 0), Dirichlet("bottom", 1)],
+                           tractions=[Traction("top", (0.0, P22))])
+    s.ramp([0.5, 1.0])
+    from solver import compat as C
+    uy = C.eval_at_points(s.displacement(), [[0.5, 1.0, 0.0]])[0, 1]
+    assert uy == pytest.approx(lam - 1.0, rel=1e-8)
+    s.destroy()
+
+
+def test_kappa_is_first_lame_constant():
+    """ν = κ/(2(μ+κ)) with κ the first Lamé constant: 0.4995 gives κ = 999 μ."""
+    m = NeoHookean(mu=2.0, nu=0.4995)
+    assert m.kappa == pytest.approx(999 * 2.0, rel=1e-12)
+    assert m.kappa / (2 * (m.mu + m.kappa)) == pytest.approx(0.4995, rel=1e-14)
+
+
+@pytest.mark.parametrize("kwargs, key", [({"nu": 0.5}, "nu"), ({"nu": -1.0}, "nu"), ({"mu": 0.0}, "mu"),
+                                         ({"law": "ogden3"}, "material.law"),
+                                         ({"law": "neo-hookean", "alpha": 4.0}, "material.alpha")])
+def test_bad_material(kwargs, key):
+    with pytest.raises(InputError, match=key):
+        make_material(**kwargs)
+
+
+def test_unknown_boundary_named():
+    dom = rectangle_domain()
+    with pytest.raises(InputError, match="boundary.*'lid'"):
+        HyperelasticSolver(dom, NeoHookean(), "p1", [Dirichlet("lid", 0)])
+
+
+def test_failed_step_is_reported_and_state_kept():
+    """An impossible load (compressing to zero thickness) fails with a reason; the solver keeps
+    the last converged state and load."""
+    dom = rectangle_domain(L=1.0, H=1.0, nx=2, ny=2)
+    s = HyperelasticSolver(dom, NeoHookean(nu=0.3), "p1",
+                           [Dirichlet("left", 0), Dirichlet("bottom", 1), Dirichlet("top", 1, per_load=1.0)],
+                           max_iterations=8)
+    s.ramp([-0.5])
+    from solver.errors import SolveError
+    with pytest.raises(SolveError) as err:
+        s.ramp([-1.2], max_cutbacks=2)
+    assert err.value.last_load == pytest.approx(s.current_load)
+    assert s.current_load > -1.0
+    assert np.isfinite(s.reaction("top", 1))
