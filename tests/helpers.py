@@ -24,3 +24,26 @@ def rectangle_domain(L=2.0, H=1.0, nx=8, ny=4, comm=MPI.COMM_WORLD):
     idx, first = np.unique(idx, return_index=True)
     ft = mesh.meshtags(msh, 1, idx.astype(np.int32), val[first])
     return Domain(msh, None, ft, names)
+
+
+def layer_domain(tmpdir, **geometry):
+    """(LayerGeometry, Domain) for a meshed layer case; mesh written under tmpdir."""
+    import hashlib
+
+    from solver.geometry import LayerGeometry, build_mesh
+
+    geom = LayerGeometry(**geometry)
+    name = hashlib.sha1(repr(sorted(geometry.items())).encode()).hexdigest()[:12]
+    path = f"{tmpdir}/{name}.msh"
+    if MPI.COMM_WORLD.rank == 0:
+        build_mesh(geom, path)
+    MPI.COMM_WORLD.barrier()
+    return geom, Domain.from_msh(path)
+
+
+def tada_griffith(sigma, a, width, mat):
+    """G of a centre crack 2a in a strip of the given width under remote tension σ, plane
+    strain (Tada's finite-width factor, 0.1 % accurate), N/mm."""
+    alpha = 2.0 * a / width
+    F = (1 - 0.025 * alpha ** 2 + 0.06 * alpha ** 4) * np.sqrt(1.0 / np.cos(np.pi * alpha / 2))
+    return np.pi * sigma ** 2 * a * (1 - mat.nu ** 2) / mat.youngs_modulus * F ** 2

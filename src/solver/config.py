@@ -11,7 +11,8 @@ from .jintegral import DEFAULT_DOMAINS
 #: every key a jcurve case may have, with its default (None: optional / rule-based)
 JCURVE_DEFAULTS = {
     "geometry": {"D": 10.0, "H": 1.0, "crack": "cross", "a": 0.1, "d": None,
-                 "h_tip": 0.002, "h_max": None, "r_tip": None, "grading": 0.3},
+                 "h_tip": 0.0025, "h_max": None, "r_tip": None, "grading": 0.3,
+                 "h_corner": None},
     "material": {"law": "neo-hookean", "mu": 1.0, "nu": 0.4995, "alpha": None},
     "formulation": "mixed",
     "stretches": {"stop": 1.5, "num": 40, "values": None},
@@ -55,7 +56,7 @@ def resolve_jcurve(given):
     for p in ("geometry.D", "geometry.H", "geometry.a", "geometry.h_tip", "geometry.grading",
               "material.mu", "solver.rtol", "solver.atol"):
         _number(cfg, p, positive=True)
-    for p in ("geometry.d", "geometry.h_max", "geometry.r_tip", "material.alpha"):
+    for p in ("geometry.d", "geometry.h_max", "geometry.r_tip", "geometry.h_corner", "material.alpha"):
         _number(cfg, p, positive=True, optional=True)
     _number(cfg, "material.nu")
     for p in ("solver.max_iterations", "solver.max_cutbacks"):

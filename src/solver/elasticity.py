@@ -120,6 +120,9 @@ class HyperelasticSolver:
         self.A = fpetsc.create_matrix(self.jacobian_form)
         self.b = fpetsc.create_vector(self.residual_form)
         self.x = C.petsc_vec(self.w)
+        # SNES iterates on its own vector: the line search evaluates trial points, which are
+        # copied into the state Function, and must not overwrite the iterate itself
+        self.x_snes = self.x.copy()
         self.snes = PETSc.SNES().create(self.comm)
         self.snes.setOptionsPrefix(petsc_prefix)
         opts = PETSc.Options()
@@ -142,8 +145,7 @@ class HyperelasticSolver:
     # ---------------------------------------------------------------- PETSc callbacks
     def _sync(self, x):
         """Make the state Function hold x: the line search evaluates at its own work vectors."""
-        if x.handle != self.x.handle:
-            x.copy(self.x)
+        x.copy(self.x)
         self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
 
     def _assemble_residual(self, snes, x, b):
@@ -211,7 +213,9 @@ class HyperelasticSolver:
         self._predict(t)
         t0 = time.perf_counter()
         with np.errstate(all="ignore"):
-            self.snes.solve(None, self.x)
+            self.x.copy(self.x_snes)
+            self.snes.solve(None, self.x_snes)
+            self._sync(self.x_snes)
         self.timings["solve"] += time.perf_counter() - t0
         reason = self.snes.getConvergedReason()
         its = self.snes.getIterationNumber()
@@ -229,12 +233,13 @@ class HyperelasticSolver:
         self.timings["steps"] += 1
         return its
 
-    def ramp(self, targets, on_target=None, max_cutbacks=8, max_step=None):
+    def ramp(self, targets, on_target=None, max_cutbacks=8, max_step=None, min_step=1e-7):
         """Solve at each load in `targets` in turn, subdividing steps that fail.
 
         A failed step is halved up to `max_cutbacks` times in a row; then SolveError is raised
         with the reason and the last converged load. `on_target(t, StepStats)` is called after
-        each target is reached. max_step caps the substep size (load units)."""
+        each target is reached. max_step caps the substep size (load units); a step that has
+        to shrink below min_step ends the ramp too (a stalling solve is a failure, not a crawl)."""
         step = None
         for target in targets:
             t_start, cut, its_total = time.perf_counter(), 0, 0
@@ -248,9 +253,9 @@ class HyperelasticSolver:
                         its_total += self.solve(self.current_load + np.sign(remaining) * size)
                         break
                     except SolveError as err:
-                        if attempt == max_cutbacks:
-                            raise SolveError(f"{err.reason}; gave up after {max_cutbacks} "
-                                             f"cut-backs (step {size:.3g})", self.current_load)
+                        if attempt == max_cutbacks or size * 0.5 < min_step:
+                            raise SolveError(f"{err.reason}; gave up after {attempt} cut-backs "
+                                             f"(step {size:.3g})", self.current_load)
                         size *= 0.5
                         cut += 1
                 # grow again when Newton had it easy
@@ -300,7 +305,7 @@ class HyperelasticSolver:
         return im.size_global * self.W.dofmap.index_map_bs
 
     def destroy(self):
-        for obj in (self.snes, self.A, self.b):
+        for obj in (self.snes, self.A, self.b, self.x_snes):
             obj.destroy()
 
 

@@ -80,11 +80,14 @@ class LayerGeometry:
     crack: str = "cross"
     a: float = 0.1           # arm length, mm
     d: float | None = None   # cross-near-plate only: crossing point to top plate, mm
-    h_tip: float = 0.002     # element size at tips, mm
+    h_tip: float = 0.0025    # element size at tips, mm (a/40 for the default a)
     h_max: float | None = None   # coarse size, mm (None -> min(H/4, D/20))
     r_tip: float | None = None   # radius of the h_tip plateau, mm (None -> 10 h_tip)
     grading: float = 0.3     # size growth per unit distance beyond r_tip (dimensionless)
     refine_paths: tuple = ()  # ((x0, y0, x1, y1, h), ...) segments refined to size h, mm
+    h_corner: float | None = None  # size at the plate corners (x = D/2, y = ±H/2), mm
+                                   # (None -> H/100): the bonded corners are stress
+                                   # singularities that pollute G when left coarse
 
     # -- derived quantities -------------------------------------------------------------
     @property
@@ -112,6 +115,13 @@ class LayerGeometry:
         """Half model: does the vertical crack have its upper arm (yc + a < H/2)?"""
         # A relative tolerance so that a == d counts as "reaches the plate" despite rounding.
         return self.yc + self.a < self.H / 2 * (1 - 1e-12)
+
+    def corner_paths(self) -> tuple:
+        """Point-like refine paths at the plate corners of the model (x = D/2, y = ±H/2)."""
+        h = self.h_corner if self.h_corner is not None else self.H / 100
+        h = min(max(h, self.h_tip), self.h_coarse)
+        ys = (self.H / 2, -self.H / 2) if self.model == "half" else (self.H / 2,)
+        return tuple((self.D / 2, y, self.D / 2, y, h) for y in ys)
 
     def bounds(self) -> tuple:
         """(xmin, xmax, ymin, ymax) of the meshed model, mm."""
@@ -183,6 +193,8 @@ class LayerGeometry:
             if self.r_tip < 0:
                 raise InputError("r_tip", self.r_tip, "r_tip >= 0 mm (or None)")
         _positive("grading", self.grading)
+        if self.h_corner is not None:
+            _positive("h_corner", self.h_corner)
         for tip in self.tips():
             if tip.r_max < J_MIN_ELEMENTS * self.h_tip:
                 raise InputError(
@@ -314,7 +326,7 @@ def _size_fields(geom, tip_points):
         dist = f.add("Distance")
         f.setNumbers(dist, "PointsList", sorted(tip_points.values()))
         fields.append(_threshold(dist, geom.h_tip, geom.r_plateau, geom))
-    for x0, y0, x1, y1, h in geom.refine_paths:
+    for x0, y0, x1, y1, h in geom.refine_paths + geom.corner_paths():
         dist = f.add("MathEval")
         f.setString(dist, "F", _segment_distance(float(x0), float(y0), float(x1), float(y1)))
         fields.append(_threshold(dist, float(h), geom.r_plateau * float(h) / geom.h_tip, geom))
