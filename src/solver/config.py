@@ -6,7 +6,7 @@ import copy
 import numpy as np
 
 from .errors import InputError
-from .jintegral import DEFAULT_DOMAINS
+from .jintegral import DEFAULT_DOMAINS, check_domains
 
 #: every key a jcurve case may have, with its default (None: optional / rule-based)
 JCURVE_DEFAULTS = {
@@ -70,7 +70,9 @@ def resolve_jcurve(given):
         raise InputError("j_domains", doms, "a list of [R_in, R_out] fractions of the tip's admissible "
                          "radius with 0 < R_in < R_out < 1")
     stretches(cfg)   # validates
-    geometry(cfg).validate()
+    geom = geometry(cfg)
+    geom.validate()
+    check_domains(geom.tips(), doms, geom.h_tip)
     material(cfg)
     return cfg
 

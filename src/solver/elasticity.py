@@ -233,7 +233,7 @@ class HyperelasticSolver:
         self.timings["steps"] += 1
         return its
 
-    def ramp(self, targets, on_target=None, max_cutbacks=8, max_step=None, min_step=1e-7):
+    def ramp(self, targets, on_target=None, max_cutbacks=8, max_step=None, min_step=1e-5):
         """Solve at each load in `targets` in turn, subdividing steps that fail.
 
         A failed step is halved up to `max_cutbacks` times in a row; then SolveError is raised

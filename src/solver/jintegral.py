@@ -53,6 +53,17 @@ def plateau_ramp(point, r_in, r_out):
     return q
 
 
+def check_domains(tips, domains, h_tip, min_elements=3):
+    """Every q plateau must hold >= `min_elements` tip elements (the tip elements are the
+    least accurate; ∇q = 0 on them keeps them out of J)."""
+    for tip in tips:
+        r_in = min(d[0] for d in domains) * tip.r_max
+        if r_in < min_elements * h_tip * (1 - 1e-9):
+            raise InputError("h_tip", h_tip, f"the smallest J plateau radius at tip {tip.name} is "
+                             f"{r_in:.3g} mm and must hold >= {min_elements} tip elements: "
+                             f"h_tip <= {r_in / min_elements:.3g} mm (or larger j_domains)")
+
+
 class JIntegral:
     """G at every tip of `tips` (objects with name, point, direction, symmetry_factor, r_max)
     for the state of `solver` (a HyperelasticSolver), over several plateau+ramp q-domains."""
@@ -73,13 +84,12 @@ class JIntegral:
                      - W * ufl.dot(tv, ufl.grad(phi))) * solver.dx
                 self._forms[t] = fem.form(g)
                 self._vectors[t] = fpetsc.create_vector(self._forms[t])
+        if h_tip is not None:
+            check_domains(self.tips, domains, h_tip)
         self.q = {}
         for tip in self.tips:
             for k, (f_in, f_out) in enumerate(domains):
                 r_in, r_out = f_in * tip.r_max, f_out * tip.r_max
-                if h_tip is not None and r_in < 3.0 * h_tip * (1 - 1e-9):
-                    raise InputError("h_tip", h_tip, f"the J plateau radius {r_in:.3g} mm at tip "
-                                     f"{tip.name} must hold >= 3 tip elements: h_tip <= {r_in / 3:.3g} mm")
                 qf = fem.Function(self.V1)
                 qf.interpolate(plateau_ramp(tip.point, r_in, r_out))
                 qf.x.scatter_forward()
