@@ -84,5 +84,8 @@ def main(argv=None):
         print(f"solver: case failed: {side['failure']['reason']} "
               f"(last converged λ = {side['failure']['last_stretch']:.5g})", file=sys.stderr)
         return 1
-    print(f"wrote {args.out} ({side['wall_time']:.1f} s)")
+    from mpi4py import MPI
+
+    if MPI.COMM_WORLD.rank == 0:
+        print(f"wrote {args.out} ({side['wall_time']:.1f} s)")
     return 0

@@ -30,14 +30,16 @@ if not LEGACY:
 def _element(msh, family, degree, shape):
     if LEGACY:
         cell = msh.ufl_cell()
-        if shape is None:
+        if not shape:
             return ufl.FiniteElement(family, cell, degree)
-        return ufl.VectorElement(family, cell, degree, dim=shape[0])
-    return basix.ufl.element(family, msh.basix_cell(), degree, shape=shape)
+        if len(shape) == 1:
+            return ufl.VectorElement(family, cell, degree, dim=shape[0])
+        return ufl.TensorElement(family, cell, degree, shape=tuple(shape))
+    return basix.ufl.element(family, msh.basix_cell(), degree, shape=shape or None)
 
 
 def functionspace(msh, family, degree, shape=None):
-    """Scalar (shape None) or vector (shape (n,)) Lagrange-type space."""
+    """Scalar (shape None), vector (shape (n,)) or tensor (shape (n, m)) space."""
     if LEGACY:
         return dolfinx.fem.FunctionSpace(msh, _element(msh, family, degree, shape))
     return dolfinx.fem.functionspace(msh, _element(msh, family, degree, shape))
@@ -95,15 +97,18 @@ def bb_tree(msh, tdim):
     return dolfinx.geometry.bb_tree(msh, tdim)
 
 
+def compute_collisions_points(tree, points):
+    """Candidate cells (bounding-box collisions) of (n, 3) points."""
+    if LEGACY:
+        return dolfinx.geometry.compute_collisions(tree, points)
+    return dolfinx.geometry.compute_collisions_points(tree, points)
+
+
 def eval_at_points(u, points):
     """Values of Function `u` at (n, 3) points owned by this rank; NaN where not found here."""
     msh = u.function_space.mesh
     points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-    tree = bb_tree(msh, msh.topology.dim)
-    if LEGACY:
-        cand = dolfinx.geometry.compute_collisions(tree, points)
-    else:
-        cand = dolfinx.geometry.compute_collisions_points(tree, points)
+    cand = compute_collisions_points(bb_tree(msh, msh.topology.dim), points)
     cells = dolfinx.geometry.compute_colliding_cells(msh, cand, points)
     size = u.function_space.element.value_size if hasattr(u.function_space.element, "value_size") \
         else int(np.prod(u.ufl_shape)) if u.ufl_shape else 1
@@ -135,6 +140,14 @@ def geometry_dofmap(msh):
     if LEGACY:
         return dm.array.reshape(-1, dm.links(0).size) if dm.num_nodes else np.zeros((0, 3), int)
     return np.asarray(dm)
+
+
+def write_meshtags(xf, tags, msh):
+    """XDMFFile.write_meshtags: 0.9 also wants the mesh geometry."""
+    if LEGACY:
+        xf.write_meshtags(tags)
+    else:
+        xf.write_meshtags(tags, msh.geometry)
 
 
 def write_function_xdmf(path, msh, functions, t=0.0, mode="w"):

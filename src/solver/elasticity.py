@@ -300,6 +300,10 @@ class HyperelasticSolver:
             return self.w.sub(0).collapse()
         return self.w
 
+    def pressure(self):
+        """The pressure p (MPa) of the mixed formulation as a collapsed Function, else None."""
+        return self.w.sub(1).collapse() if self.formulation == "mixed" else None
+
     def num_dofs(self):
         im = self.W.dofmap.index_map
         return im.size_global * self.W.dofmap.index_map_bs

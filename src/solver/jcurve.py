@@ -82,8 +82,9 @@ def run_jcurve(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM_WOR
         timings = dict(case.solver.timings)
         if cfg["output"]["fields"]:
             from . import compat as C
-            fields = [case.solver.displacement()]
-            fields[0].name = "u"
+            fields = [f for f in (case.solver.displacement(), case.solver.pressure()) if f is not None]
+            for f, name in zip(fields, ("u", "p")):
+                f.name = name
             C.write_function_xdmf(work / "fields.xdmf", domain.mesh, fields)
         ndofs = case.solver.num_dofs()
         case.destroy()
