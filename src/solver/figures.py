@@ -41,6 +41,8 @@ def jcurve_figure(runs, png, pdf, csv):
         df = pd.read_csv(path)
         if side["status"] != "ok":
             label += f" (stopped at λ = {side['failure']['last_stretch']:.3f})"
+        if side.get("faces_overlap"):
+            label += " (crack faces overlap)"
         ax_g.plot(df.stretch, df.G_H, "-", color=color, label=f"$G^H$, {label}")
         ax_g.plot(df.stretch, df.G_V, "--", color=color, label=f"$G^V$, {label}")
         ax_r.plot(df.stretch, df.G_H / df.G_V, "-", color=color, label=label)

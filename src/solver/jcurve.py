@@ -24,7 +24,7 @@ from .layer import LayerJCurve, arm_tips
 from .provenance import versions
 
 COLUMNS = ["stretch", "force", "G_H", "G_V", "G_H_spread", "G_V_spread", "G_ratio",
-           "G_H_J_m2", "G_V_J_m2", "newton_iterations", "cutbacks", "wall_time"]
+           "G_H_J_m2", "G_V_J_m2", "min_face_gap", "newton_iterations", "cutbacks", "wall_time"]
 
 
 def _row_dict(row, h, v, extra_tips):
@@ -34,7 +34,7 @@ def _row_dict(row, h, v, extra_tips):
          "G_H_spread": row.G[h.name].spread if h else math.nan,
          "G_V_spread": row.G[v.name].spread if v else math.nan,
          "G_ratio": gh / gv if (h and v and gv != 0) else math.nan,
-         "G_H_J_m2": 1000.0 * gh, "G_V_J_m2": 1000.0 * gv,
+         "G_H_J_m2": 1000.0 * gh, "G_V_J_m2": 1000.0 * gv, "min_face_gap": row.min_face_gap,
          "newton_iterations": row.newton_iterations, "cutbacks": row.cutbacks,
          "wall_time": row.wall_time}
     for tip in extra_tips:
@@ -96,8 +96,11 @@ def run_jcurve(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM_WOR
             "columns": COLUMNS + [c for t in extra for c in (f"G_{t.name}", f"G_{t.name}_spread")],
             "units": {"stretch": "-", "force": "N/mm (per unit depth, full layer)",
                       "G": "N/mm", "G_J_m2": "J/m^2", "spread": "(max-min)/|mean| over J domains",
+                      "min_face_gap": "mm, smallest opening of the crack faces on symmetry lines "
+                                      "(< 0: faces overlap; no contact is modelled)",
                       "wall_time": "s"},
             "mesh": stats, "dofs": ndofs, "timings": timings,
+            "faces_overlap": bool(any(r["min_face_gap"] < 0 for r in table)),
             "wall_time": time.perf_counter() - t_start, "versions": versions(),
         }
         if comm.rank == 0:

@@ -7,8 +7,11 @@ half model (cross-near-plate) the bottom plate is clamped and x = 0 is the symme
 The load parameter of the solver is t = λ − 1.
 """
 
-import time
 from dataclasses import dataclass, field
+
+from mpi4py import MPI
+
+import dolfinx.fem as fem
 
 from .elasticity import Dirichlet, HyperelasticSolver
 from .errors import InputError, SolveError
@@ -34,6 +37,7 @@ class JCurveRow:
     stretch: float
     force: float
     G: dict = field(default_factory=dict)        # tip name -> JResult
+    min_face_gap: float = float("nan")   # mm; < 0: crack faces overlap (no contact modelled)
     newton_iterations: int = 0
     cutbacks: int = 0
     wall_time: float = 0.0
@@ -57,6 +61,18 @@ class LayerJCurve:
                                          dirichlet=layer_conditions(geom), **solver_options)
         self.tips = geom.tips()
         self.J = JIntegral(self.solver, self.tips, domains, h_tip=h_tip) if self.tips else None
+        # crack faces on a symmetry line: the opening is twice the normal displacement there
+        self._faces = [fem.locate_dofs_topological(self.solver.V.sub(c), 1, domain.facets(name))
+                       for name, c in (("crack_h", 1), ("crack_v", 0)) if name in domain.names]
+
+    def min_face_gap(self):
+        """Smallest opening (mm) of the crack faces lying on symmetry lines; NaN if none.
+        Negative: the faces overlap (the model has no contact)."""
+        if not self._faces:
+            return float("nan")
+        x = self.solver.w.x.array
+        local = min((2.0 * x[d].min() for d in self._faces if d.size), default=float("inf"))
+        return self.solver.comm.allreduce(local, op=MPI.MIN)
 
     def run(self, stretches, progress=None, max_cutbacks=8):
         """Rows for each stretch; stops at the first stretch that fails for good and returns
@@ -69,6 +85,7 @@ class LayerJCurve:
         def record(t, stats):
             row = JCurveRow(stretch=1.0 + t, force=force_factor(self.geom) * self.solver.reaction("top", 1),
                             G=self.J.evaluate() if self.J else {},
+                            min_face_gap=self.min_face_gap(),
                             newton_iterations=stats.newton_iterations, cutbacks=stats.cutbacks,
                             wall_time=stats.wall_time)
             rows.append(row)
