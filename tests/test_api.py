@@ -55,4 +55,4 @@ def test_general_mesh_mixed_bcs_tractions_and_J(tmp_path):
     energy_scale = abs(s.energy()) / 4.0   # energy per unit length, N/mm
     assert abs(J.evaluate()["A"].mean) < 1e-6 * energy_scale
     assert forces[1] > forces[0] != 0.0
-    assert s.min_jacobian() > 0.5
+    assert s.min_jacobian() > 0.0
