@@ -49,6 +49,10 @@ class Material:
         """𝒲(I1), MPa. Works on UFL expressions and on floats."""
         raise NotImplementedError
 
+    def dpsi_iso(self, I1):
+        """d𝒲/dI1, MPa (floats or UFL)."""
+        raise NotImplementedError
+
     def invariants(self, F, plane_strain=True):
         I1 = ufl.tr(F.T * F) + (1.0 if plane_strain else 0.0)
         return I1, ufl.det(F)
@@ -74,6 +78,9 @@ class NeoHookean(Material):
     def psi_iso(self, I1):
         return 0.5 * self.mu * (I1 - 3.0)
 
+    def dpsi_iso(self, I1):
+        return 0.5 * self.mu + 0.0 * I1
+
 
 @dataclass(frozen=True)
 class PowerLawI1(Material):
@@ -91,6 +98,9 @@ class PowerLawI1(Material):
     def psi_iso(self, I1):
         a = self.alpha
         return 3.0 ** (1.0 - a) / (2.0 * a) * self.mu * (I1 ** a - 3.0 ** a)
+
+    def dpsi_iso(self, I1):
+        return 0.5 * self.mu * (I1 / 3.0) ** (self.alpha - 1.0)
 
     def describe(self):
         return {**super().describe(), "alpha": self.alpha}

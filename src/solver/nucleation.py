@@ -1,0 +1,150 @@
+"""Strength-based nucleation: the Drucker–Prager driving force c_e of Kamarei, Kumar &
+Lopez-Pamies (2024) at finite strain (physics.md §5), sign convention of the group's codes:
+
+    (3/4) Div[ε δ^ε G_c ∇z] = 2 z W − c_e − (3/8) δ^ε G_c/ε,
+    c_e = β₂ √J₂ + β₁ I₁ + z (1 − √(I₁²)/I₁) W,
+
+with I₁, J₂ the 3D invariants of the z²-degraded principal nominal (Biot) stresses
+s_i = z² ∂W/∂λ_i. At z = 1 the homogeneous driving term 2W − c_e − 3δ^εG_c/(8ε) vanishes
+exactly in uniaxial tension at σ_ts and in hydrostatic tension at σ_hs (the unit test that fixes
+the sign). Everything here works on floats (numpy) and on UFL expressions alike, except the
+root finding of W_ts, W_hs, which is done once on floats. Units: MPa, mm, N/mm.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import ufl
+from scipy.optimize import brentq
+
+from .errors import InputError
+
+
+@dataclass(frozen=True)
+class Strength:
+    """Uniaxial tensile σ_ts and hydrostatic σ_hs strengths (MPa); σ_hs may be given through
+    the uniaxial compressive strength σ_cs: σ_hs = 2σ_tsσ_cs/(3(σ_cs − σ_ts))."""
+
+    sigma_ts: float
+    sigma_hs: float
+
+    @classmethod
+    def from_values(cls, sigma_ts, sigma_hs=None, sigma_cs=None):
+        if not (isinstance(sigma_ts, (int, float)) and sigma_ts > 0):
+            raise InputError("sigma_ts", sigma_ts, "the tensile strength must be > 0 (MPa)")
+        if (sigma_hs is None) == (sigma_cs is None):
+            raise InputError("sigma_hs", sigma_hs, "give exactly one of sigma_hs and sigma_cs (MPa)")
+        if sigma_cs is not None:
+            if not sigma_cs > sigma_ts:
+                raise InputError("sigma_cs", sigma_cs, f"must exceed sigma_ts = {sigma_ts:g} MPa")
+            sigma_hs = 2.0 * sigma_ts * sigma_cs / (3.0 * (sigma_cs - sigma_ts))
+        if not 3.0 * sigma_hs > sigma_ts:
+            raise InputError("sigma_hs", sigma_hs, f"the Drucker–Prager surface needs 3 sigma_hs > "
+                             f"sigma_ts = {sigma_ts:g} MPa")
+        return cls(float(sigma_ts), float(sigma_hs))
+
+    @property
+    def sigma_cs(self):
+        return 3.0 * self.sigma_hs * self.sigma_ts / (3.0 * self.sigma_hs - 2.0 * self.sigma_ts) \
+            if 3.0 * self.sigma_hs > 2.0 * self.sigma_ts else math.inf
+
+
+# ------------------------------------------------------------------ principal stretches, stresses
+def principal_stretches_plane_strain(F):
+    """Exact in-plane principal stretches of a 2×2 UFL F (closed-form eigenvalues of C)."""
+    C = F.T * F
+    tr, d = C[0, 0] + C[1, 1], ufl.sqrt((C[0, 0] - C[1, 1]) ** 2 + 4.0 * C[0, 1] ** 2)
+    return ufl.sqrt(0.5 * (tr + d)), ufl.sqrt(ufl.max_value(0.5 * (tr - d), 0.0))
+
+
+def nominal_stresses(material, stretches):
+    """Principal nominal stresses s_i = ∂W/∂λ_i (MPa) for W(I1, J); floats or UFL."""
+    l1, l2, l3 = stretches
+    I1, J = l1 ** 2 + l2 ** 2 + l3 ** 2, l1 * l2 * l3
+    w1 = material.dpsi_iso(I1)
+    wJ = -material.mu / J + material.kappa * (J - 1.0)
+    return tuple(2.0 * w1 * l + wJ * J / l for l in (l1, l2, l3))
+
+
+def invariants(s):
+    """(I₁, J₂) of the principal stresses s = (s1, s2, s3)."""
+    s1, s2, s3 = s
+    return s1 + s2 + s3, ((s1 - s2) ** 2 + (s2 - s3) ** 2 + (s3 - s1) ** 2) / 6.0
+
+
+def energy_principal(material, stretches):
+    l1, l2, l3 = stretches
+    I1, J = l1 ** 2 + l2 ** 2 + l3 ** 2, l1 * l2 * l3
+    return material.psi_iso(I1) - material.mu * np.log(J) + 0.5 * material.kappa * (J - 1.0) ** 2
+
+
+def _root_increasing(f, x0):
+    """Root of an increasing f: bracket by expanding from x0 (> 0) geometrically."""
+    lo, hi = x0, x0
+    while f(lo) > 0:
+        lo *= 0.5
+    while f(hi) < 0:
+        hi *= 2.0
+    return brentq(f, lo, hi, xtol=1e-15, rtol=1e-14)
+
+
+def uniaxial_state(material, s_target):
+    """Stretches (λ, λ_t, λ_t) of uniaxial tension with nominal stress s_target (s2 = s3 = 0)."""
+    def lateral(l1):
+        return _root_increasing(lambda lt: nominal_stresses(material, (l1, lt, lt))[1], 1.0)
+
+    l1 = _root_increasing(lambda l: nominal_stresses(material, (l, lateral(l), lateral(l)))[0]
+                          - s_target, 1.0)
+    lt = lateral(l1)
+    return (l1, lt, lt)
+
+
+def hydrostatic_state(material, s_target):
+    """Stretches (λ, λ, λ) of hydrostatic tension with nominal stress s_target."""
+    lam = _root_increasing(lambda l: nominal_stresses(material, (l, l, l))[0] - s_target, 1.0)
+    return (lam, lam, lam)
+
+
+# ------------------------------------------------------------------ the driving force
+class DruckerPragerNucleation:
+    """c_e, δ^ε and the constant term for a material, strengths, G_c (N/mm), ε and h (mm)."""
+
+    def __init__(self, material, strength, Gc, eps, h):
+        if not Gc > 0:
+            raise InputError("Gc", Gc, "the toughness must be > 0 (N/mm)")
+        if not eps > 0:
+            raise InputError("eps", eps, "the regularization length must be > 0 (mm)")
+        if not 0 < h:
+            raise InputError("h", h, "the element size must be > 0 (mm)")
+        self.material, self.strength, self.Gc, self.eps, self.h = material, strength, Gc, eps, h
+        sts, shs = strength.sigma_ts, strength.sigma_hs
+        self.W_ts = float(energy_principal(material, uniaxial_state(material, sts)))
+        self.W_hs = float(energy_principal(material, hydrostatic_state(material, shs)))
+        c = 1.0 + 3.0 * h / (8.0 * eps)
+        self.delta = (c ** -2 * (sts + (1 + 2 * math.sqrt(3)) * shs) / ((8 + 3 * math.sqrt(3)) * shs)
+                      * 3.0 * Gc / (16.0 * self.W_ts * eps) + c ** -1 * 2.0 / 5.0)
+        dG = self.delta * Gc / eps
+        self.beta1 = -dG / (8.0 * shs) + 2.0 * self.W_hs / (3.0 * shs)
+        self.beta2 = (-math.sqrt(3) * (3 * shs - sts) * dG / (8 * shs * sts)
+                      - 2.0 * self.W_hs / (math.sqrt(3) * shs) + 2.0 * math.sqrt(3) * self.W_ts / sts)
+        self.constant = 3.0 * dG / 8.0     # (3/8) δ^ε G_c / ε, MPa
+
+    def ce(self, s, z, W):
+        """c_e from the *undegraded* principal nominal stresses s, phase field z and W."""
+        I1, J2 = invariants(tuple(z ** 2 * si for si in s))
+        if isinstance(I1, (float, np.floating, int)):
+            compressive = 2.0 if I1 < 0 else 0.0
+            return self.beta2 * math.sqrt(J2) + self.beta1 * I1 + z * compressive * W
+        compressive = ufl.conditional(ufl.lt(I1, 0.0), 2.0, 0.0)   # 1 − √(I₁²)/I₁, no 0/0
+        return self.beta2 * ufl.sqrt(J2 + 1e-30) + self.beta1 * I1 + z * compressive * W
+
+    def driving(self, s, z, W):
+        """2zW − c_e − (3/8)δ^εG_c/ε: > 0 where an intact point (z = 1) wants to break."""
+        return 2.0 * z * W - self.ce(s, z, W) - self.constant
+
+    def describe(self):
+        return {"sigma_ts": self.strength.sigma_ts, "sigma_hs": self.strength.sigma_hs,
+                "sigma_cs": self.strength.sigma_cs, "Gc": self.Gc, "eps": self.eps, "h": self.h,
+                "W_ts": self.W_ts, "W_hs": self.W_hs, "delta": self.delta,
+                "beta1": self.beta1, "beta2": self.beta2}

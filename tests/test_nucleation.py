@@ -1,0 +1,70 @@
+"""The Drucker–Prager driving force (physics.md §5): exact points, signs, strength input."""
+
+import math
+
+import numpy as np
+import pytest
+
+from solver.errors import InputError
+from solver.materials import NeoHookean, PowerLawI1
+from solver.nucleation import (DruckerPragerNucleation, Strength, energy_principal,
+                               hydrostatic_state, nominal_stresses, uniaxial_state)
+
+MATS = [NeoHookean(mu=1.0, nu=0.4995), NeoHookean(mu=0.52, nu=0.49), PowerLawI1(mu=0.59, nu=0.45, alpha=4.0)]
+
+
+def driving_at(model, state):
+    s = nominal_stresses(model.material, state)
+    return model.driving(s, 1.0, float(energy_principal(model.material, state)))
+
+
+@pytest.mark.parametrize("mat", MATS, ids=["nh-0.4995", "nh-0.49", "pl-a4"])
+@pytest.mark.parametrize("eps, h", [(0.02, 0.004), (0.1, 0.005), (0.01, 0.01)])
+def test_exact_points_and_signs(mat, eps, h):
+    """2W − c_e − 3δG_c/(8ε) = 0 to round-off at σ_ts uniaxial and σ_hs hydrostatic, for any
+    ε and h; negative 5 % below, positive 5 % above."""
+    st = Strength.from_values(sigma_ts=0.3, sigma_hs=0.9)
+    model = DruckerPragerNucleation(mat, st, Gc=0.05, eps=eps, h=h)
+    for state_of, sigma in ((uniaxial_state, st.sigma_ts), (hydrostatic_state, st.sigma_hs)):
+        exact = state_of(mat, sigma)
+        assert nominal_stresses(mat, exact)[0] == pytest.approx(sigma, rel=1e-12)
+        scale = model.constant
+        assert abs(driving_at(model, exact)) < 1e-9 * scale
+        assert driving_at(model, state_of(mat, 0.95 * sigma)) < 0
+        assert driving_at(model, state_of(mat, 1.05 * sigma)) > 0
+
+
+def test_uniaxial_state_is_uniaxial():
+    mat = NeoHookean(mu=1.0, nu=0.3)
+    l1, l2, l3 = uniaxial_state(mat, 0.5)
+    s = nominal_stresses(mat, (l1, l2, l3))
+    assert s[1] == pytest.approx(0.0, abs=1e-12) and s[2] == pytest.approx(0.0, abs=1e-12)
+    assert l1 > 1.0 > l2
+
+
+def test_compression_does_not_nucleate():
+    """Hydrostatic compression: the z(1 − sgn I1)W term cancels 2zW, the driving stays < 0."""
+    mat = NeoHookean(mu=1.0, nu=0.45)
+    model = DruckerPragerNucleation(mat, Strength.from_values(0.3, sigma_hs=0.9), 0.05, 0.02, 0.004)
+    for lam in (0.9, 0.7, 0.5):
+        assert driving_at(model, (lam, lam, lam)) < 0
+
+
+def test_sigma_cs_input_and_small_strain_limit():
+    """σ_hs from σ_cs; the silicone of Kamarei et al. (σ_ts = 0.24, σ_cs = 0.3086 MPa) gives
+    σ_hs ≈ 0.72 MPa = 3σ_ts; with a stiff small-strain material W_ts → σ_ts²/(2E)."""
+    st = Strength.from_values(0.24, sigma_cs=0.3086)
+    assert st.sigma_hs == pytest.approx(0.72, rel=2e-3)
+    assert st.sigma_cs == pytest.approx(0.3086, rel=1e-12)
+    mat = NeoHookean(mu=1000.0, nu=0.3)
+    model = DruckerPragerNucleation(mat, st, 0.075, 0.02, 0.004)
+    assert model.W_ts == pytest.approx(0.24 ** 2 / (2 * mat.youngs_modulus), rel=1e-3)
+
+
+@pytest.mark.parametrize("kwargs, key", [({"sigma_ts": 0.3, "sigma_hs": 0.09}, "sigma_hs"),
+                                         ({"sigma_ts": 0.3}, "sigma_hs"),
+                                         ({"sigma_ts": 0.3, "sigma_cs": 0.2}, "sigma_cs"),
+                                         ({"sigma_ts": -1.0, "sigma_hs": 1.0}, "sigma_ts")])
+def test_bad_strengths(kwargs, key):
+    with pytest.raises(InputError, match=key):
+        Strength.from_values(**kwargs)
