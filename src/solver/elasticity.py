@@ -25,6 +25,7 @@ import dolfinx.fem as fem
 import dolfinx.fem.petsc as fpetsc
 
 from . import compat as C
+from . import loading
 from .errors import InputError, SolveError
 
 FORMULATIONS = ("mixed", "p1", "p2")
@@ -49,20 +50,15 @@ class Traction:
     per_load: tuple
 
 
-@dataclass
-class StepStats:
-    load: float
-    newton_iterations: int
-    cutbacks: int
-    wall_time: float
-
-
 class HyperelasticSolver:
-    """Stationary point of Π(u[, p]) = ∫ W dX − ∫ T·u dS under Dirichlet conditions."""
+    """Stationary point of Π(u[, p]) = ∫ W dX − ∫ T·u dS under Dirichlet conditions.
+
+    `degradation` = (g_iso, g_vol) multiplies the two parts of W (UFL expressions, e.g. of a
+    phase field that the caller updates between solves)."""
 
     def __init__(self, domain, material, formulation="mixed", dirichlet=(), tractions=(),
                  quadrature_degree=None, rtol=1e-10, atol=1e-10, max_iterations=25,
-                 petsc_prefix="hyper_"):
+                 petsc_prefix="hyper_", degradation=(1.0, 1.0)):
         if formulation not in FORMULATIONS:
             raise InputError("formulation", formulation, f"must be one of {FORMULATIONS}")
         self.domain, self.material, self.formulation = domain, material, formulation
@@ -89,7 +85,7 @@ class HyperelasticSolver:
 
         # energy, residual, Jacobian: the math as in physics.md
         self.F = ufl.variable(ufl.Identity(2) + ufl.grad(self.u))
-        self.W_density = material.energy(self.F, self.p)
+        self.W_density = material.energy(self.F, self.p, degradation=degradation)
         self.P = ufl.diff(self.W_density, self.F)
         external = 0
         for tr in tractions:
@@ -231,37 +227,12 @@ class HyperelasticSolver:
         self.current_load = t
         self._history = (self._history + [(t, self.x.array.copy())])[-2:]
         self.timings["steps"] += 1
+        self.last_iterations = its
         return its
 
-    def ramp(self, targets, on_target=None, max_cutbacks=8, max_step=None, min_step=1e-5):
-        """Solve at each load in `targets` in turn, subdividing steps that fail.
-
-        A failed step is halved up to `max_cutbacks` times in a row; then SolveError is raised
-        with the reason and the last converged load. `on_target(t, StepStats)` is called after
-        each target is reached. max_step caps the substep size (load units); a step that has
-        to shrink below min_step ends the ramp too (a stalling solve is a failure, not a crawl)."""
-        step = None
-        for target in targets:
-            t_start, cut, its_total = time.perf_counter(), 0, 0
-            while abs(target - self.current_load) > 1e-14 * max(1.0, abs(target)):
-                remaining = target - self.current_load
-                size = abs(remaining) if step is None else min(step, abs(remaining))
-                if max_step:
-                    size = min(size, max_step)
-                for attempt in range(max_cutbacks + 1):
-                    try:
-                        its_total += self.solve(self.current_load + np.sign(remaining) * size)
-                        break
-                    except SolveError as err:
-                        if attempt == max_cutbacks or size * 0.5 < min_step:
-                            raise SolveError(f"{err.reason}; gave up after {attempt} cut-backs "
-                                             f"(step {size:.3g})", self.current_load)
-                        size *= 0.5
-                        cut += 1
-                # grow again when Newton had it easy
-                step = size * (2.0 if self.snes.getIterationNumber() <= 4 else 1.0)
-            if on_target:
-                on_target(target, StepStats(target, its_total, cut, time.perf_counter() - t_start))
+    def ramp(self, targets, on_target=None, **options):
+        """Solve at each load of `targets` with cut-backs: see `solver.loading.ramp`."""
+        return loading.ramp(self, targets, on_target, **options)
 
     # ---------------------------------------------------------------- outputs
     def reaction(self, boundary, component):

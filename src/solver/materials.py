@@ -57,13 +57,17 @@ class Material:
         I1 = ufl.tr(F.T * F) + (1.0 if plane_strain else 0.0)
         return I1, ufl.det(F)
 
-    def energy(self, F, p=None, plane_strain=True):
-        """W(F) (p None) or the mixed density W_mix(F, p), MPa."""
+    def energy(self, F, p=None, plane_strain=True, degradation=(1.0, 1.0)):
+        """W(F) (p None) or the mixed density W_mix(F, p), MPa, as
+        g_iso·𝒲(I1) + g_vol·κg(J) with κg(J) = −μ ln J + (κ/2)(J − 1)² (mixed: −μ ln J +
+        p(J − 1) − p²/(2κ)); `degradation` = (g_iso, g_vol), e.g. (z² + η, z² + η_κ)."""
         I1, J = self.invariants(F, plane_strain)
-        base = self.psi_iso(I1) - self.mu * ufl.ln(J)
+        g_iso, g_vol = degradation
         if p is None:
-            return base + 0.5 * self.kappa * (J - 1.0) ** 2
-        return base + p * (J - 1.0) - p ** 2 / (2.0 * self.kappa)
+            vol = -self.mu * ufl.ln(J) + 0.5 * self.kappa * (J - 1.0) ** 2
+        else:
+            vol = -self.mu * ufl.ln(J) + p * (J - 1.0) - p ** 2 / (2.0 * self.kappa)
+        return g_iso * self.psi_iso(I1) + g_vol * vol
 
     def describe(self):
         return {"law": self.law, "mu": self.mu, "nu": self.nu, "kappa": self.kappa}
