@@ -225,6 +225,8 @@ class HyperelasticSolver:
                    if not ok else f"element inversion: min det F = {min_J:.3g} <= 0")
             raise SolveError(why, last_load=self.current_load)
         self.current_load = t
+        if self._history and self._history[-1][0] == t:   # re-solve at the same load
+            self._history = self._history[:-1]
         self._history = (self._history + [(t, self.x.array.copy())])[-2:]
         self.timings["steps"] += 1
         self.last_iterations = its

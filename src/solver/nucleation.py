@@ -58,12 +58,13 @@ def principal_stretches_plane_strain(F):
     return ufl.sqrt(0.5 * (tr + d)), ufl.sqrt(ufl.max_value(0.5 * (tr - d), 0.0))
 
 
-def nominal_stresses(material, stretches):
-    """Principal nominal stresses s_i = ∂W/∂λ_i (MPa) for W(I1, J); floats or UFL."""
+def nominal_stresses(material, stretches, p=None):
+    """Principal nominal stresses s_i = ∂W/∂λ_i (MPa) for W(I1, J); floats or UFL. With the
+    mixed pressure p, κ(J − 1) is replaced by p."""
     l1, l2, l3 = stretches
     I1, J = l1 ** 2 + l2 ** 2 + l3 ** 2, l1 * l2 * l3
     w1 = material.dpsi_iso(I1)
-    wJ = -material.mu / J + material.kappa * (J - 1.0)
+    wJ = -material.mu / J + (material.kappa * (J - 1.0) if p is None else p)
     return tuple(2.0 * w1 * l + wJ * J / l for l in (l1, l2, l3))
 
 

@@ -1,0 +1,213 @@
+"""Phase-field fracture with strength-based nucleation at finite strain (physics.md §5).
+
+Energy (z = 1 intact, z = 0 broken):
+
+    ∫ [(z² + η) 𝒲(I1) + (z² + η_κ) κ g(J)] dX + (3 δ^ε G_c/8) ∫ [(1 − z)/ε + ε ∇z·∇z] dX,
+
+and the z-equation with the nucleation driving force c_e (solver.nucleation):
+
+    (3/4) Div[ε δ^ε G_c ∇z] = 2 z W − c_e − (3/8) δ^ε G_c/ε,   0 ≤ z ≤ z_prev.
+
+Each load step is solved by staggered alternate minimisation: u by Newton at fixed z (the
+elasticity solver with degraded W), z by PETSc's bound-constrained Newton (`vinewtonrsls`) at
+fixed u, until z stops changing. Irreversibility is strict (z ≤ z of the last step) by default;
+"threshold" freezes only where z ≤ 0.05, as the group's own codes do.
+"""
+
+import time
+
+import numpy as np
+import ufl
+from mpi4py import MPI
+from petsc4py import PETSc
+
+import dolfinx.fem as fem
+import dolfinx.fem.petsc as fpetsc
+
+from . import compat as C
+from . import loading
+from .elasticity import HyperelasticSolver
+from .errors import InputError, SolveError
+from .nucleation import nominal_stresses, principal_stretches_plane_strain
+
+IRREVERSIBILITY = ("strict", "threshold")
+BROKEN = 0.05   # z below this counts as broken (extents, threshold irreversibility)
+
+
+class PhaseFieldSolver:
+    """Staggered u–z solver; `solve(t)` is one load step (a `loading` stepper)."""
+
+    def __init__(self, domain, material, nucleation, dirichlet=(), z_intact=(),
+                 formulation="mixed", eta=1e-5, eta_kappa=None, irreversibility="strict",
+                 tol_z=1e-4, max_passes=200, max_growth=None, **elastic_options):
+        if irreversibility not in IRREVERSIBILITY:
+            raise InputError("irreversibility", irreversibility, f"one of {IRREVERSIBILITY}")
+        if not eta > 0:
+            raise InputError("eta", eta, "the residual stiffness must be > 0")
+        eta_kappa = eta if eta_kappa is None else eta_kappa
+        if not eta_kappa > 0:
+            raise InputError("eta_kappa", eta_kappa, "the residual stiffness must be > 0")
+        self.domain, self.material, self.nuc = domain, material, nucleation
+        self.irreversibility, self.tol_z, self.max_passes = irreversibility, tol_z, max_passes
+        self.max_growth = max_growth
+        msh = domain.mesh
+        self.comm = msh.comm
+        self.Vz = C.functionspace(msh, "Lagrange", 1)
+        self.z = fem.Function(self.Vz, name="z")
+        self.z.x.array[:] = 1.0
+        self.z_step = self.z.x.array.copy()      # z at the start of the step (restore point)
+        z = self.z
+        self.elastic = HyperelasticSolver(domain, material, formulation, dirichlet,
+                                          degradation=(z ** 2 + eta, z ** 2 + eta_kappa),
+                                          petsc_prefix="pf_u_", **elastic_options)
+        el = self.elastic
+        dx = el.dx
+
+        # z-problem: residual of the z-equation tested with y, its Jacobian by UFL
+        F = el.F
+        W = material.energy(F, el.p)                           # undegraded
+        l1, l2 = principal_stretches_plane_strain(F)
+        s = nominal_stresses(material, (l1, l2, 1.0), el.p)
+        nuc = nucleation
+        y, dz = ufl.TestFunction(self.Vz), ufl.TrialFunction(self.Vz)
+        R = (0.75 * nuc.eps * nuc.delta * nuc.Gc * ufl.inner(ufl.grad(z), ufl.grad(y))
+             + nuc.driving(s, z, W) * y) * dx
+        self.R_form = fem.form(R)
+        self.J_form = fem.form(ufl.derivative(R, z, dz))
+        self.bcs_z = [fem.dirichletbc(PETSc.ScalarType(1.0),
+                                      fem.locate_dofs_topological(self.Vz, 1, domain.facets(name)),
+                                      self.Vz) for name in z_intact]
+        self.energy_forms = {
+            "elastic": fem.form(el.W_density * dx),
+            "dissipated": fem.form(3.0 * nuc.delta * nuc.Gc / 8.0
+                                   * ((1.0 - z) / nuc.eps + nuc.eps * ufl.inner(ufl.grad(z), ufl.grad(z))) * dx),
+        }
+        self.A = fpetsc.create_matrix(self.J_form)
+        self.b = fpetsc.create_vector(self.R_form)
+        self.zx = C.petsc_vec(self.z)
+        self.z_iter = self.zx.copy()              # SNES iterate (see the elasticity solver)
+        self.lb, self.ub = self.zx.duplicate(), self.zx.duplicate()
+        self.lb.set(0.0)
+        self.snes = PETSc.SNES().create(self.comm)
+        prefix = "pf_z_"
+        self.snes.setOptionsPrefix(prefix)
+        opts = PETSc.Options()
+        for k, v in {"snes_type": "vinewtonrsls", "ksp_type": "preonly", "pc_type": "lu",
+                     "pc_factor_mat_solver_type": "mumps"}.items():
+            if not opts.hasName(prefix + k):
+                opts[prefix + k] = v
+        self.snes.setFromOptions()
+        self.snes.setFunction(self._residual, self.b)
+        self.snes.setJacobian(self._jacobian, self.A)
+        self.snes.setTolerances(rtol=1e-9, atol=1e-10, max_it=50)
+        self.coords = self.Vz.tabulate_dof_coordinates()[:, :2]
+        self.n_owned = self.Vz.dofmap.index_map.size_local
+        self.current_load = 0.0
+        self.last_iterations = 0
+        self.stats = {"passes": 0, "u_newton": 0, "z_newton": 0}
+        self.timings = {"u": 0.0, "z": 0.0}
+
+    # ---------------------------------------------------------------- z callbacks
+    def _sync(self, x):
+        x.copy(self.zx)
+        self.zx.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
+
+    def _residual(self, snes, x, b):
+        self._sync(x)
+        with b.localForm() as bl:
+            bl.set(0.0)
+        fpetsc.assemble_vector(b, self.R_form)
+        fpetsc.apply_lifting(b, [self.J_form], [self.bcs_z], x0=[self.zx], **{C.SCALE_KW: -1.0})
+        b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+        fpetsc.set_bc(b, self.bcs_z, self.zx, **{C.SCALE_KW: -1.0})
+
+    def _jacobian(self, snes, x, A, P):
+        self._sync(x)
+        A.zeroEntries()
+        fpetsc.assemble_matrix(A, self.J_form, bcs=self.bcs_z)
+        A.assemble()
+
+    def _upper_bound(self):
+        """z ≤ z of the last step (strict), or only where that is broken (threshold)."""
+        zs = self.z_step[: len(self.ub.array)]
+        self.ub.array[:] = zs if self.irreversibility == "strict" else np.where(zs <= BROKEN, zs, 1.0)
+
+    def _solve_z(self):
+        t0 = time.perf_counter()
+        self.zx.copy(self.z_iter)
+        self.snes.setVariableBounds(self.lb, self.ub)
+        with np.errstate(all="ignore"):
+            self.snes.solve(None, self.z_iter)
+        self.timings["z"] += time.perf_counter() - t0
+        reason, its = self.snes.getConvergedReason(), self.snes.getIterationNumber()
+        if reason <= 0 or not np.all(np.isfinite(self.z_iter.array)):
+            raise SolveError(f"z solve did not converge (reason {reason}, {its} iterations)",
+                             self.current_load)
+        self._sync(self.z_iter)
+        self.stats["z_newton"] += its
+        return its
+
+    # ---------------------------------------------------------------- one load step
+    def solve(self, t):
+        """Staggered passes at load t until max|Δz| < tol_z; returns the number of passes.
+        On failure u and z are restored and SolveError is raised."""
+        z_start = self.z.x.array.copy()
+        broken_before = self.broken_extent()
+        self._upper_bound()
+        try:
+            for k in range(1, self.max_passes + 1):
+                t0 = time.perf_counter()
+                self.stats["u_newton"] += self.elastic.solve(t)
+                self.timings["u"] += time.perf_counter() - t0
+                z_old = self.z.x.array.copy()
+                self._solve_z()
+                change = self.comm.allreduce(float(np.abs(self.z.x.array[: self.n_owned]
+                                                          - z_old[: self.n_owned]).max(initial=0.0)),
+                                             op=MPI.MAX)
+                if change < self.tol_z:
+                    break
+            else:
+                raise SolveError(f"staggered iterations did not converge in {self.max_passes} "
+                                 f"passes (last max|Δz| = {change:.2g})", self.current_load)
+            if self.max_growth is not None:
+                grown = max(a - b for a, b in zip(self.broken_extent(), broken_before))
+                if grown > self.max_growth and t - self.current_load > 0:
+                    raise SolveError(f"broken zone grew {grown:.3g} mm in one step "
+                                     f"(max_growth {self.max_growth:g} mm)", self.current_load)
+        except SolveError:
+            self.z.x.array[:] = z_start
+            self.z.x.scatter_forward()
+            self.elastic.set_load(self.current_load)
+            raise
+        self.elastic.solve(t)    # equilibrium at the final z (one or two Newton iterations)
+        self.z_step = self.z.x.array.copy()
+        self.current_load = t
+        self.last_iterations = k
+        self.stats["passes"] += k
+        return k
+
+    def ramp(self, targets, on_target=None, **options):
+        return loading.ramp(self, targets, on_target, **options)
+
+    # ---------------------------------------------------------------- outputs
+    def energies(self):
+        """{"elastic", "dissipated"} of the model, N (per unit depth, N·mm/mm)."""
+        return {k: self.comm.allreduce(fem.assemble_scalar(f), op=MPI.SUM)
+                for k, f in self.energy_forms.items()}
+
+    def broken_extent(self, origin=(0.0, 0.0)):
+        """(extent along x, extent along y) of the broken zone z < 0.05 from `origin`, mm
+        (0 when nothing is broken)."""
+        zb = self.z.x.array[: self.n_owned] < BROKEN
+        d = np.abs(self.coords[: self.n_owned][zb] - np.asarray(origin)[None, :])
+        ex = float(d[:, 0].max()) if d.size else 0.0
+        ey = float(d[:, 1].max()) if d.size else 0.0
+        return (self.comm.allreduce(ex, op=MPI.MAX), self.comm.allreduce(ey, op=MPI.MAX))
+
+    def min_z(self):
+        return self.comm.allreduce(float(self.z.x.array[: self.n_owned].min()), op=MPI.MIN)
+
+    def destroy(self):
+        for obj in (self.snes, self.A, self.b, self.z_iter, self.lb, self.ub):
+            obj.destroy()
+        self.elastic.destroy()
