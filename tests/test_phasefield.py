@@ -61,3 +61,36 @@ def test_irreversibility_on_unloading(bar):
 def test_bad_phase_field_input(kwargs, key):
     with pytest.raises(InputError, match=key):
         PhaseFieldSolver(rectangle_domain(nx=2, ny=2), MAT, NUC, BAR_BCS, **kwargs)
+
+
+def notched_strip(tmp, acceleration):
+    """Quarter of a strip with a centre crack under a nominal traction: a damage zone grows at
+    the tip over two load steps (0.6 and 0.8 of the Griffith load)."""
+    from helpers import layer_domain, tada_griffith
+    from solver.elasticity import Traction
+
+    eps, a, Gc = 0.1, 1.0, 1e-3
+    mat = NeoHookean(mu=1.0, nu=0.3)
+    sts = np.sqrt(3 * Gc * mat.youngs_modulus / (8 * 5 * eps))   # material length 5ε
+    geom, dom = layer_domain(tmp, D=6.0, H=6.0, crack="horizontal", a=a, h_tip=eps / 5, h_max=0.5,
+                             r_tip=0.2, refine_paths=((a, 0, a + 0.5, 0, eps / 5),))
+    nuc = DruckerPragerNucleation(mat, Strength.from_values(sts, sigma_hs=1.5 * sts), Gc, eps, eps / 5)
+    sig_c = np.sqrt(Gc / tada_griffith(1.0, a, 6.0, mat))
+    pf = PhaseFieldSolver(dom, mat, nuc, [Dirichlet("sym_x", 0), Dirichlet("sym_y", 1)],
+                          tractions=[Traction("top", (0.0, 1.0))], acceleration=acceleration)
+    passes = []
+    pf.ramp([0.6 * sig_c, 0.8 * sig_c], lambda t, st: passes.append(st.newton_iterations))
+    out = sum(passes), pf.min_z(), pf.energies()["dissipated"]
+    pf.destroy()
+    return out
+
+
+def test_anderson_acceleration_saves_passes_same_result(tmp_path):
+    """Anderson-accelerated alternate minimisation: same state (to the staggered tolerance),
+    at most 60 % of the plain passes."""
+    plain = notched_strip(tmp_path, "none")
+    fast = notched_strip(tmp_path, "anderson")
+    assert fast[1] == pytest.approx(plain[1], abs=5e-4)
+    assert fast[2] == pytest.approx(plain[2], rel=3e-3)
+    assert plain[1] < 0.8            # the tip has damaged
+    assert fast[0] <= 0.6 * plain[0]

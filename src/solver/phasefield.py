@@ -39,7 +39,8 @@ class PhaseFieldSolver:
 
     def __init__(self, domain, material, nucleation, dirichlet=(), z_intact=(),
                  formulation="mixed", eta=1e-5, eta_kappa=None, irreversibility="strict",
-                 tol_z=1e-4, max_passes=200, max_growth=None, **elastic_options):
+                 tol_z=1e-4, max_passes=200, max_growth=None, acceleration="anderson",
+                 anderson_depth=5, **elastic_options):
         if irreversibility not in IRREVERSIBILITY:
             raise InputError("irreversibility", irreversibility, f"one of {IRREVERSIBILITY}")
         if not eta > 0:
@@ -50,6 +51,9 @@ class PhaseFieldSolver:
         self.domain, self.material, self.nuc = domain, material, nucleation
         self.irreversibility, self.tol_z, self.max_passes = irreversibility, tol_z, max_passes
         self.max_growth = max_growth
+        if acceleration not in ("anderson", "none"):
+            raise InputError("acceleration", acceleration, "one of anderson, none")
+        self.acceleration, self.anderson_depth = acceleration, int(anderson_depth)
         msh = domain.mesh
         self.comm = msh.comm
         self.Vz = C.functionspace(msh, "Lagrange", 1)
@@ -154,6 +158,8 @@ class PhaseFieldSolver:
         z_start = self.z.x.array.copy()
         broken_before = self.broken_extent()
         self._upper_bound()
+        accel = Anderson(self.anderson_depth, self.comm) if self.acceleration == "anderson" else None
+        n = self.n_owned
         try:
             for k in range(1, self.max_passes + 1):
                 t0 = time.perf_counter()
@@ -161,11 +167,14 @@ class PhaseFieldSolver:
                 self.timings["u"] += time.perf_counter() - t0
                 z_old = self.z.x.array.copy()
                 self._solve_z()
-                change = self.comm.allreduce(float(np.abs(self.z.x.array[: self.n_owned]
-                                                          - z_old[: self.n_owned]).max(initial=0.0)),
+                change = self.comm.allreduce(float(np.abs(self.z.x.array[:n] - z_old[:n]).max(initial=0.0)),
                                              op=MPI.MAX)
                 if change < self.tol_z:
                     break
+                if accel is not None:   # extrapolate the fixed point z = G(z), kept in bounds
+                    z_new = accel.update(z_old[:n], self.z.x.array[:n].copy())
+                    self.z.x.array[:n] = np.clip(z_new, 0.0, self.ub.array)
+                    self.z.x.scatter_forward()
             else:
                 raise SolveError(f"staggered iterations did not converge in {self.max_passes} "
                                  f"passes (last max|Δz| = {change:.2g})", self.current_load)
@@ -211,3 +220,31 @@ class PhaseFieldSolver:
         for obj in (self.snes, self.A, self.b, self.z_iter, self.lb, self.ub):
             obj.destroy()
         self.elastic.destroy()
+
+
+class Anderson:
+    """Anderson acceleration (type II, depth m) of a fixed-point iteration x ← G(x), on the
+    owned entries of a distributed vector; least squares by the normal equations (m ≤ 10)."""
+
+    def __init__(self, depth, comm):
+        self.m, self.comm = depth, comm
+        self.dF, self.dG, self.last = [], [], None
+
+    def _dot(self, a, b):
+        return self.comm.allreduce(float(a @ b), op=MPI.SUM)
+
+    def update(self, x, g):
+        """x: the iterate that was mapped, g = G(x); returns the next iterate."""
+        f = g - x
+        if self.last is not None:
+            f0, g0 = self.last
+            self.dF.append(f - f0)
+            self.dG.append(g - g0)
+            self.dF, self.dG = self.dF[-self.m:], self.dG[-self.m:]
+        self.last = (f, g)
+        if not self.dF:
+            return g
+        A = np.array([[self._dot(a, b) for b in self.dF] for a in self.dF])
+        rhs = np.array([self._dot(a, f) for a in self.dF])
+        gamma = np.linalg.lstsq(A + 1e-12 * np.trace(A) * np.eye(len(rhs)), rhs, rcond=None)[0]
+        return g - sum(c * dg for c, dg in zip(gamma, self.dG))
