@@ -50,13 +50,14 @@ def main(argv=None):
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="command", required=True)
     for name, helptext in (("jcurve", "G^H(λ), G^V(λ) and force of one layer case"),
+                           ("phasefield", "phase-field fracture of one layer case"),
                            ("mesh", "only mesh the case's geometry (.msh)")):
         p = sub.add_parser(name, help=helptext)
         p.add_argument("--config", help="YAML case file")
         p.add_argument("--set", action="append", metavar="KEY=VALUE",
                        help="override, e.g. --set material.nu=0.45 (repeatable)")
         p.add_argument("--out", required=True, help="output directory (jcurve) or .msh file (mesh)")
-        if name == "jcurve":
+        if name in ("jcurve", "phasefield"):
             p.add_argument("--mesh", help="use this .msh instead of meshing (must match geometry)")
             p.add_argument("--quiet", action="store_true", help="no progress lines")
     args = ap.parse_args(argv)
@@ -70,10 +71,12 @@ def main(argv=None):
             stats = build_mesh(cfgmod.geometry(cfg), args.out)
             print(f"wrote {args.out}: {stats}")
             return 0
-        from .jcurve import run_jcurve
-
-        side = run_jcurve(case, args.out, mesh_path=args.mesh,
-                          progress=None if args.quiet else (lambda s: print(s, flush=True)))
+        if args.command == "phasefield":
+            from .pfrun import run_phasefield as run
+        else:
+            from .jcurve import run_jcurve as run
+        side = run(case, args.out, mesh_path=args.mesh,
+                   progress=None if args.quiet else (lambda s: print(s, flush=True)))
     except InputError as err:
         print(f"solver: error: {err}", file=sys.stderr)
         return 2
@@ -81,8 +84,9 @@ def main(argv=None):
         print(f"solver: error: {err}", file=sys.stderr)
         return 2
     if side["status"] != "ok":
-        print(f"solver: case failed: {side['failure']['reason']} "
-              f"(last converged λ = {side['failure']['last_stretch']:.5g})", file=sys.stderr)
+        failure = side.get("failure") or {"reason": side.get("stopped"), "last_stretch": side.get("last_stretch")}
+        print(f"solver: case failed: {failure['reason']} "
+              f"(last converged λ = {failure['last_stretch']:.5g})", file=sys.stderr)
         return 1
     from mpi4py import MPI
 

@@ -50,8 +50,9 @@ def _number(cfg, path, positive=False, integer=False, optional=False):
         raise InputError(path, v, ("a positive " if positive else "a ") + ("integer" if integer else "number"))
 
 
-def resolve_jcurve(given):
-    """Full jcurve case from a partial mapping; raises InputError on any bad key or value."""
+def resolve_jcurve(given, check_j=True):
+    """Full jcurve case from a partial mapping; raises InputError on any bad key or value.
+    check_j: also check that the J-integral domains fit the tip mesh."""
     cfg = _merge(JCURVE_DEFAULTS, given or {}, "")
     for p in ("geometry.D", "geometry.H", "geometry.a", "geometry.h_tip", "geometry.grading",
               "material.mu", "solver.rtol", "solver.atol"):
@@ -72,7 +73,8 @@ def resolve_jcurve(given):
     stretches(cfg)   # validates
     geom = geometry(cfg)
     geom.validate()
-    check_domains(geom.tips(), doms, geom.h_tip)
+    if check_j:
+        check_domains(geom.tips(), doms, geom.h_tip)
     material(cfg)
     return cfg
 

@@ -44,7 +44,7 @@ def ramp(stepper, targets, on_target=None, max_cutbacks=8, max_step=None, min_st
                     break
                 except SolveError as err:
                     if attempt == max_cutbacks or size * 0.5 < min_step:
-                        raise SolveError(f"{err.reason}; gave up after {attempt} cut-backs "
+                        raise SolveError(f"{err.reason}; gave up after {cut} cut-backs "
                                          f"(step {size:.3g})", stepper.current_load) from None
                     size *= 0.5
                     cut += 1

@@ -1,0 +1,242 @@
+"""One phase-field case of the confined layer end to end: graded mesh along both growth paths,
+staggered solve over λ, history table, sidecar, fields and pictures, written atomically.
+
+Output directory:
+  history.csv      per λ: force (N/mm), elastic and dissipated energy (N), broken-zone extents
+                   along x and y from the crossing point and arm growth (mm), leading arm,
+                   staggered passes, step, wall time
+  phasefield.json  resolved parameters, nucleation constants (δ^ε, β₁, β₂, W_ts, W_hs), actual
+                   element size on the paths, versions, status, why the run stopped
+  fields.xdmf      z and u at the last λ (output.fields)
+  z.png            z on the reference and on the deformed configuration (serial runs)
+"""
+
+import copy
+import json
+import math
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+from mpi4py import MPI
+
+import dolfinx.fem as fem
+
+from . import compat as C
+from . import config as cfgmod
+from .domain import Domain
+from .errors import InputError, SolveError
+from .geometry import build_mesh
+from .layer import force_factor, layer_conditions
+from .nucleation import DruckerPragerNucleation, Strength
+from .phasefield import PhaseFieldSolver
+from .provenance import versions
+
+PHASEFIELD_DEFAULTS = {
+    "geometry": dict(cfgmod.JCURVE_DEFAULTS["geometry"], path_length=None),
+    "material": dict(cfgmod.JCURVE_DEFAULTS["material"]),
+    "formulation": "mixed",
+    "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "sigma_cs": None, "eps": 0.02,
+                 "h_over_eps": 0.2, "eta": 1e-5, "eta_kappa": None, "irreversibility": "strict"},
+    "stretches": {"stop": 1.2, "num": 40, "values": None},
+    "stop": {"arm_growth": None},
+    "solver": {"tol_z": 1e-4, "max_passes": 200, "acceleration": "anderson", "max_cutbacks": 8},
+    "output": {"fields": True, "picture": True},
+}
+COLUMNS = ["stretch", "force", "elastic_energy", "dissipated_energy", "extent_x", "extent_y",
+           "growth_H", "growth_V", "leading_arm", "min_z", "passes", "cutbacks", "wall_time"]
+
+
+def resolve_phasefield(given):
+    """Full phase-field case; InputError names any bad key or value."""
+    cfg = cfgmod._merge(PHASEFIELD_DEFAULTS, given or {}, "")
+    fr = cfg["fracture"]
+    for key in ("Gc", "eps", "h_over_eps", "eta"):
+        cfgmod._number(cfg, f"fracture.{key}", positive=True)
+    if fr["h_over_eps"] > 0.34:
+        raise InputError("fracture.h_over_eps", fr["h_over_eps"], "the element size on the crack paths "
+                         "must resolve ε: h/ε <= 1/3 (1/5 recommended)")
+    Strength.from_values(fr["sigma_ts"], sigma_hs=fr["sigma_hs"], sigma_cs=fr["sigma_cs"])
+    g = cfg["geometry"]
+    if g["crack"] == "none":
+        raise InputError("geometry.crack", "none", "the layer phase-field runs need a pre-crack")
+    if not fr["eps"] < g["a"]:
+        raise InputError("fracture.eps", fr["eps"], f"ε must be below the arm length a = {g['a']:g} mm "
+                         "so that the pre-crack grows by Griffith")
+    jc = {k: v for k, v in cfg.items() if k in ("geometry", "material", "formulation", "stretches")}
+    jc = copy.deepcopy(jc)
+    jc["geometry"].pop("path_length")
+    jc["geometry"]["h_tip"] = fr["h_over_eps"] * fr["eps"]
+    cfgmod.resolve_jcurve(jc, check_j=False)     # geometry, material and λ checks
+    if cfg["solver"]["acceleration"] not in ("anderson", "none"):
+        raise InputError("solver.acceleration", cfg["solver"]["acceleration"], "one of anderson, none")
+    if cfg["fracture"]["irreversibility"] not in ("strict", "threshold"):
+        raise InputError("fracture.irreversibility", cfg["fracture"]["irreversibility"], "one of strict, threshold")
+    return cfg
+
+
+def layer_geometry(cfg):
+    """The layer geometry refined to h = (h/ε)·ε along both possible growth paths."""
+    from .geometry import LayerGeometry
+
+    g = dict(cfg["geometry"])
+    fr = cfg["fracture"]
+    h = fr["h_over_eps"] * fr["eps"]
+    L = g.pop("path_length") or 2.0 * g["a"]
+    base = LayerGeometry(**{**g, "h_tip": h})
+    paths = []
+    for tip in base.tips():
+        (x, y), (tx, ty) = tip.point, tip.direction
+        xmax, ymax = base.D / 2, base.H / 2
+        ymin = -ymax if base.model == "half" else 0.0
+        x1 = min(max(x + L * tx, 0.0), xmax)
+        y1 = min(max(y + L * ty, ymin + h), ymax - h)
+        paths.append((x, y, x1, y1, h))
+    return LayerGeometry(**{**g, "h_tip": h, "refine_paths": tuple(paths)})
+
+
+def path_element_size(domain, geom):
+    """Largest edge (mm) among cells with a vertex within 2h of a refine path: the h that δ^ε
+    must use (the mesh actually there, not the nominal size)."""
+    msh = domain.mesh
+    x = msh.geometry.x[:, :2]
+    dm = C.geometry_dofmap(msh)[: msh.topology.index_map(2).size_local, :3]
+    h_nom = geom.refine_paths[0][4]
+    near = np.zeros(len(x), dtype=bool)
+    for x0, y0, x1, y1, _ in geom.refine_paths:
+        p0, d = np.array([x0, y0]), np.array([x1 - x0, y1 - y0])
+        s = np.clip(((x - p0) @ d) / max(d @ d, 1e-30), 0.0, 1.0)
+        near |= np.linalg.norm(x - p0 - s[:, None] * d, axis=1) < 2.0 * h_nom
+    cells = dm[near[dm].any(axis=1)]
+    if not len(cells):
+        return msh.comm.allreduce(0.0, op=MPI.MAX)
+    edges = [np.linalg.norm(x[cells[:, i]] - x[cells[:, j]], axis=1) for i, j in ((0, 1), (1, 2), (2, 0))]
+    return msh.comm.allreduce(float(np.max(edges)), op=MPI.MAX)
+
+
+def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM_WORLD):
+    cfg = resolve_phasefield(given)
+    geom = layer_geometry(cfg)
+    mat = cfgmod.material(cfg)
+    lams = cfgmod.stretches(cfg)
+    fr, sc = cfg["fracture"], cfg["solver"]
+    out_dir = Path(out_dir)
+    t_start = time.perf_counter()
+    work = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent)) if comm.rank == 0 else None
+    work = Path(comm.bcast(str(work) if work else None, root=0))
+    try:
+        if mesh_path is None:
+            mesh_path = work / "mesh.msh"
+            if comm.rank == 0:
+                build_mesh(geom, mesh_path)
+            comm.barrier()
+        domain = Domain.from_msh(mesh_path, comm)
+        h = path_element_size(domain, geom)
+        if h > fr["eps"] / 2.0:
+            raise InputError("fracture.eps", fr["eps"], f"the mesh on the crack paths has h = {h:.3g} mm, "
+                             f"which does not resolve ε (need h <= ε/2; refine or raise ε)")
+        nuc = DruckerPragerNucleation(mat, Strength.from_values(fr["sigma_ts"], sigma_hs=fr["sigma_hs"],
+                                                                sigma_cs=fr["sigma_cs"]),
+                                      fr["Gc"], fr["eps"], h)
+        plates = [n for n in ("top", "bottom") if n in domain.names]
+        pf = PhaseFieldSolver(domain, mat, nuc, layer_conditions(geom), z_intact=plates,
+                              formulation=cfg["formulation"], eta=fr["eta"], eta_kappa=fr["eta_kappa"],
+                              irreversibility=fr["irreversibility"], tol_z=sc["tol_z"],
+                              max_passes=sc["max_passes"], acceleration=sc["acceleration"])
+        origin = (0.0, geom.yc)
+        rows, status, why = [], "ok", "reached the last stretch"
+        stop_growth = cfg["stop"]["arm_growth"]
+
+        class Done(Exception):
+            pass
+
+        def record(t, st):
+            ex, ey = pf.broken_extent(origin)
+            gh = max(0.0, ex - geom.a) if ex > 0 else 0.0
+            gv = max(0.0, ey - geom.a) if ey > 0 else 0.0
+            e = pf.energies()
+            lead = "none" if max(gh, gv) == 0 else ("H" if gh > gv else "V" if gv > gh else "both")
+            row = {"stretch": 1.0 + t, "force": force_factor(geom) * pf.elastic.reaction("top", 1),
+                   "elastic_energy": e["elastic"], "dissipated_energy": e["dissipated"],
+                   "extent_x": ex, "extent_y": ey, "growth_H": gh, "growth_V": gv, "leading_arm": lead,
+                   "min_z": pf.min_z(), "passes": st.newton_iterations, "cutbacks": st.cutbacks,
+                   "wall_time": st.wall_time}
+            rows.append(row)
+            if progress and comm.rank == 0:
+                progress(f"λ = {row['stretch']:.4f}  force = {row['force']:.4g} N/mm  growth H/V = "
+                         f"{gh:.3g}/{gv:.3g} mm  min z = {row['min_z']:.3f}  passes {st.newton_iterations}"
+                         f"  {st.wall_time:.1f} s")
+            if stop_growth is not None and max(gh, gv) >= stop_growth:
+                raise Done()
+
+        try:
+            pf.ramp([lam - 1.0 for lam in lams], record, max_cutbacks=sc["max_cutbacks"])
+        except Done:
+            why = f"an arm grew by {stop_growth:g} mm"
+        except SolveError as err:
+            status, why = "failed", err.reason
+        if cfg["output"]["fields"]:
+            u = pf.elastic.displacement()
+            u.name = "u"
+            C.write_function_xdmf(work / "fields.xdmf", domain.mesh, [pf.z, u])
+        if cfg["output"]["picture"] and comm.size == 1:
+            picture(pf, work / "z.png", rows[-1]["stretch"] if rows else 1.0)
+        sidecar = {"kind": "phasefield", "status": status, "stopped": why,
+                   "last_stretch": rows[-1]["stretch"] if rows else 1.0,
+                   "first_growth": next(({"stretch": r["stretch"], "arm": r["leading_arm"]}
+                                         for r in rows if r["leading_arm"] != "none"), None),
+                   "parameters": cfg, "material": mat.describe(), "nucleation": nuc.describe(),
+                   "h_paths": h, "mesh": domain.statistics(), "stats": pf.stats,
+                   "timings": pf.timings, "irreversibility": fr["irreversibility"],
+                   "columns": COLUMNS, "wall_time": time.perf_counter() - t_start,
+                   "versions": versions()}
+        pf.destroy()
+        if comm.rank == 0:
+            with open(work / "history.csv", "w") as f:
+                f.write(",".join(COLUMNS) + "\n")
+                for r in rows:
+                    f.write(",".join(r[c] if isinstance(r[c], str) else f"{r[c]:.10g}" for c in COLUMNS) + "\n")
+            (work / "phasefield.json").write_text(json.dumps(sidecar, indent=2, default=float))
+            if out_dir.exists():
+                shutil.rmtree(out_dir)
+            work.rename(out_dir)
+        comm.barrier()
+        return sidecar
+    finally:
+        if comm.rank == 0 and work.exists():
+            shutil.rmtree(work, ignore_errors=True)
+
+
+def picture(pf, path, stretch):
+    """z on the reference (left) and deformed (right) configuration, near the crack."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.tri import Triangulation
+
+    V = pf.Vz
+    n_cells = V.mesh.topology.index_map(2).size_local
+    tri = np.array([V.dofmap.cell_dofs(c) for c in range(n_cells)])
+    X = V.tabulate_dof_coordinates()[:, :2]
+    V1 = C.functionspace(V.mesh, "Lagrange", 1, (2,))
+    u1 = fem.Function(V1)
+    u1.interpolate(pf.elastic.displacement())
+    u = u1.x.array.reshape(-1, 2)
+    z = pf.z.x.array
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    for ax, xy, title in ((axes[0], X, "reference"), (axes[1], X + u, f"deformed, λ = {stretch:.3f}")):
+        m = ax.tripcolor(Triangulation(xy[:, 0], xy[:, 1], tri), z, cmap="inferno", vmin=0, vmax=1,
+                         shading="gouraud")
+        ax.set_aspect("equal")
+        ax.set_title(title)
+        ax.set_xlabel("x (mm)")
+        ax.set_ylabel("y (mm)")
+        r = 4.0 * max(np.abs(X[z < 0.5]).max() if (z < 0.5).any() else 0.0, 0.1)
+        ax.set_xlim(0, min(r, xy[:, 0].max()))
+        ax.set_ylim(xy[:, 1].min(), min(xy[:, 1].min() + r, xy[:, 1].max()))
+    fig.colorbar(m, ax=axes, label="phase field z (1 intact, 0 broken)")
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
