@@ -2,7 +2,6 @@
 and tractions. A J-integral around a point with no crack vanishes (path independence)."""
 
 import gmsh
-import pytest
 from mpi4py import MPI
 
 from solver.domain import Domain

@@ -3,7 +3,6 @@ failed solves recorded as data, and the same numbers on 1 and 2 MPI ranks."""
 
 import json
 import os
-import shutil
 import subprocess
 import sys
 

@@ -1,8 +1,6 @@
 """The Drucker–Prager driving force (physics.md §5): exact points, signs, strength input."""
 
-import math
 
-import numpy as np
 import pytest
 
 from solver.errors import InputError

@@ -25,7 +25,7 @@ import dolfinx.fem as fem
 import dolfinx.fem.petsc as fpetsc
 
 from . import compat as C
-from . import loading
+from . import assembly, loading
 from .errors import InputError, SolveError
 
 FORMULATIONS = ("mixed", "p1", "p2")
@@ -141,30 +141,16 @@ class HyperelasticSolver:
         self.current_load = 0.0
 
     # ---------------------------------------------------------------- PETSc callbacks
-    def _sync(self, x):
-        """Make the state Function hold x: the line search evaluates at its own work vectors."""
-        x.copy(self.x)
-        self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
-
     def _assemble_residual(self, snes, x, b):
         t0 = time.perf_counter()
-        self._sync(x)
-        with b.localForm() as bl:
-            bl.set(0.0)
-        fpetsc.assemble_vector(b, self.residual_form)
-        # lifting: where x misses the new boundary values, Newton's first step is the tangent
-        # predictor (interior and boundary move together) instead of a boundary-layer jump
-        fpetsc.apply_lifting(b, [self.jacobian_form], [self.bcs], x0=[self.x], **{C.SCALE_KW: -1.0})
-        b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
-        fpetsc.set_bc(b, self.bcs, self.x, **{C.SCALE_KW: -1.0})
+        assembly.set_state(x, self.x)
+        assembly.residual(b, self.residual_form, self.jacobian_form, self.bcs, self.x)
         self.timings["residual"] += time.perf_counter() - t0
 
     def _assemble_jacobian(self, snes, x, A, P):
         t0 = time.perf_counter()
-        self._sync(x)
-        A.zeroEntries()
-        fpetsc.assemble_matrix(A, self.jacobian_form, bcs=self.bcs)
-        A.assemble()
+        assembly.set_state(x, self.x)
+        assembly.jacobian(A, self.jacobian_form, self.bcs)
         self.timings["jacobian"] += time.perf_counter() - t0
 
     def _converged(self, snes, it, norms):
@@ -213,7 +199,7 @@ class HyperelasticSolver:
         with np.errstate(all="ignore"):
             self.x.copy(self.x_snes)
             self.snes.solve(None, self.x_snes)
-            self._sync(self.x_snes)
+            assembly.set_state(self.x_snes, self.x)
         self.timings["solve"] += time.perf_counter() - t0
         reason = self.snes.getConvergedReason()
         its = self.snes.getIterationNumber()

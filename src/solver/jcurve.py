@@ -8,12 +8,8 @@ A failed solve still writes both files: the rows up to the last converged λ and
 "failed" with its reason. Invalid input raises InputError before anything is written.
 """
 
-import json
 import math
-import shutil
-import tempfile
 import time
-from pathlib import Path
 
 from mpi4py import MPI
 
@@ -21,6 +17,7 @@ from . import config as cfgmod
 from .domain import Domain
 from .geometry import build_mesh
 from .layer import LayerJCurve, arm_tips
+from .output import atomic_directory, write_json, write_table
 from .provenance import versions
 
 COLUMNS = ["stretch", "force", "G_H", "G_V", "G_H_spread", "G_V_spread", "G_ratio",
@@ -47,11 +44,8 @@ def run_jcurve(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM_WOR
     """Run the case `given` (partial mapping) into `out_dir`; returns the sidecar dict."""
     cfg = cfgmod.resolve_jcurve(given)
     geom, mat, lams = cfgmod.geometry(cfg), cfgmod.material(cfg), cfgmod.stretches(cfg)
-    out_dir = Path(out_dir)
     t_start = time.perf_counter()
-    work = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent)) if comm.rank == 0 else None
-    work = Path(comm.bcast(str(work) if work else None, root=0))
-    try:
+    with atomic_directory(out_dir, comm) as work:
         mesh_stats = None
         if mesh_path is None:
             mesh_path = work / "mesh.msh"
@@ -104,24 +98,6 @@ def run_jcurve(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM_WOR
             "wall_time": time.perf_counter() - t_start, "versions": versions(),
         }
         if comm.rank == 0:
-            _write_csv(work / "jcurve.csv", sidecar["columns"], table)
-            (work / "jcurve.json").write_text(json.dumps(sidecar, indent=2, default=float))
-            if out_dir.exists():
-                shutil.rmtree(out_dir)
-            work.rename(out_dir)
-        comm.barrier()
-        return sidecar
-    finally:
-        if comm.rank == 0 and work.exists():
-            shutil.rmtree(work, ignore_errors=True)
-
-
-def _write_csv(path, columns, rows):
-    with open(path, "w") as f:
-        f.write(",".join(columns) + "\n")
-        for r in rows:
-            f.write(",".join(_fmt(r.get(c, math.nan)) for c in columns) + "\n")
-
-
-def _fmt(x):
-    return str(x) if isinstance(x, int) else f"{x:.10g}"
+            write_table(work / "jcurve.csv", sidecar["columns"], table)
+            write_json(work / "jcurve.json", sidecar)
+    return sidecar

@@ -16,7 +16,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import ufl
-from mpi4py import MPI
 from petsc4py import PETSc
 
 import dolfinx.fem as fem

@@ -12,12 +12,7 @@ Output directory:
 """
 
 import copy
-import json
-import math
-import shutil
-import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
 from mpi4py import MPI
@@ -31,6 +26,7 @@ from .errors import InputError, SolveError
 from .geometry import build_mesh
 from .layer import force_factor, layer_conditions
 from .nucleation import DruckerPragerNucleation, Strength
+from .output import atomic_directory, write_json, write_table
 from .phasefield import PhaseFieldSolver
 from .provenance import versions
 
@@ -122,11 +118,8 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
     mat = cfgmod.material(cfg)
     lams = cfgmod.stretches(cfg)
     fr, sc = cfg["fracture"], cfg["solver"]
-    out_dir = Path(out_dir)
     t_start = time.perf_counter()
-    work = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent)) if comm.rank == 0 else None
-    work = Path(comm.bcast(str(work) if work else None, root=0))
-    try:
+    with atomic_directory(out_dir, comm) as work:
         if mesh_path is None:
             mesh_path = work / "mesh.msh"
             if comm.rank == 0:
@@ -194,19 +187,9 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
                    "versions": versions()}
         pf.destroy()
         if comm.rank == 0:
-            with open(work / "history.csv", "w") as f:
-                f.write(",".join(COLUMNS) + "\n")
-                for r in rows:
-                    f.write(",".join(r[c] if isinstance(r[c], str) else f"{r[c]:.10g}" for c in COLUMNS) + "\n")
-            (work / "phasefield.json").write_text(json.dumps(sidecar, indent=2, default=float))
-            if out_dir.exists():
-                shutil.rmtree(out_dir)
-            work.rename(out_dir)
-        comm.barrier()
-        return sidecar
-    finally:
-        if comm.rank == 0 and work.exists():
-            shutil.rmtree(work, ignore_errors=True)
+            write_table(work / "history.csv", COLUMNS, rows)
+            write_json(work / "phasefield.json", sidecar)
+    return sidecar
 
 
 def picture(pf, path, stretch):

@@ -25,7 +25,7 @@ import dolfinx.fem as fem
 import dolfinx.fem.petsc as fpetsc
 
 from . import compat as C
-from . import loading
+from . import assembly, loading
 from .elasticity import HyperelasticSolver
 from .errors import InputError, SolveError
 from .nucleation import nominal_stresses, principal_stretches_plane_strain
@@ -112,24 +112,13 @@ class PhaseFieldSolver:
         self.timings = {"u": 0.0, "z": 0.0}
 
     # ---------------------------------------------------------------- z callbacks
-    def _sync(self, x):
-        x.copy(self.zx)
-        self.zx.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
-
     def _residual(self, snes, x, b):
-        self._sync(x)
-        with b.localForm() as bl:
-            bl.set(0.0)
-        fpetsc.assemble_vector(b, self.R_form)
-        fpetsc.apply_lifting(b, [self.J_form], [self.bcs_z], x0=[self.zx], **{C.SCALE_KW: -1.0})
-        b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
-        fpetsc.set_bc(b, self.bcs_z, self.zx, **{C.SCALE_KW: -1.0})
+        assembly.set_state(x, self.zx)
+        assembly.residual(b, self.R_form, self.J_form, self.bcs_z, self.zx)
 
     def _jacobian(self, snes, x, A, P):
-        self._sync(x)
-        A.zeroEntries()
-        fpetsc.assemble_matrix(A, self.J_form, bcs=self.bcs_z)
-        A.assemble()
+        assembly.set_state(x, self.zx)
+        assembly.jacobian(A, self.J_form, self.bcs_z)
 
     def _upper_bound(self):
         """z ≤ z of the last step (strict), or only where that is broken (threshold)."""
@@ -147,7 +136,7 @@ class PhaseFieldSolver:
         if reason <= 0 or not np.all(np.isfinite(self.z_iter.array)):
             raise SolveError(f"z solve did not converge (reason {reason}, {its} iterations)",
                              self.current_load)
-        self._sync(self.z_iter)
+        assembly.set_state(self.z_iter, self.zx)
         self.stats["z_newton"] += its
         return its
 

@@ -1,0 +1,32 @@
+"""The residual and Jacobian assembly that every PETSc SNES callback here shares."""
+
+from petsc4py import PETSc
+
+import dolfinx.fem.petsc as fpetsc
+
+from . import compat as C
+
+
+def set_state(x, state):
+    """Copy the SNES vector x into the Function vector `state` (the line search evaluates at
+    its own work vectors, which must not overwrite the iterate) and update ghosts."""
+    x.copy(state)
+    state.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
+
+
+def residual(b, F_form, J_form, bcs, state):
+    """b = F(state) with rows of Dirichlet dofs = state − g. The lifting makes Newton's first
+    step the tangent predictor where `state` misses new boundary values (interior and boundary
+    move together instead of a boundary-layer jump)."""
+    with b.localForm() as bl:
+        bl.set(0.0)
+    fpetsc.assemble_vector(b, F_form)
+    fpetsc.apply_lifting(b, [J_form], [bcs], x0=[state], **{C.SCALE_KW: -1.0})
+    b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+    fpetsc.set_bc(b, bcs, state, **{C.SCALE_KW: -1.0})
+
+
+def jacobian(A, J_form, bcs):
+    A.zeroEntries()
+    fpetsc.assemble_matrix(A, J_form, bcs=bcs)
+    A.assemble()
