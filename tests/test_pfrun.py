@@ -40,3 +40,46 @@ def test_short_run_writes_history_fields_and_picture(tmp_path):
     assert saved["nucleation"]["delta"] > 0 and saved["irreversibility"] == "strict"
     for name in ("fields.xdmf", "z.png"):
         assert (tmp_path / "out" / name).stat().st_size > 1000
+
+
+def test_killed_run_resumes_from_its_checkpoint(tmp_path):
+    """SIGKILL after two completed steps, start again: the run resumes from the checkpoint and
+    ends with the same history as an uninterrupted run (to the staggered tolerance)."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    import yaml
+
+    case = {**SHORT, "material": {"nu": 0.4995},
+            "stretches": {"values": [1.004, 1.008, 1.012, 1.014, 1.016]}}
+    cfg = tmp_path / "case.yaml"
+    cfg.write_text(yaml.safe_dump(case))
+    cmd = [sys.executable, "-m", "solver", "phasefield", "--config", str(cfg), "--quiet"]
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
+    state = tmp_path / ".killed.checkpoint" / "state.json"
+    proc = subprocess.Popen(cmd + ["--out", str(tmp_path / "killed")], env=env)
+    deadline = time.time() + 300
+    while time.time() < deadline and proc.poll() is None:
+        if state.exists() and len(json.loads(state.read_text())["rows"]) >= 2:
+            proc.send_signal(signal.SIGKILL)
+            break
+        time.sleep(0.05)
+    proc.wait()
+    assert proc.returncode == -signal.SIGKILL, "the run ended before it could be killed"
+    assert not (tmp_path / "killed").exists()            # nothing half-written
+    res = subprocess.run(cmd + ["--out", str(tmp_path / "killed")], env=env, capture_output=True,
+                         text=True, timeout=600)
+    assert res.returncode == 0, res.stderr[-2000:]
+    side = json.loads((tmp_path / "killed" / "phasefield.json").read_text())
+    assert side["resumed_from"] is not None and side["resumed_from"] >= 1.008
+    assert not state.parent.exists()                      # removed once the run is complete
+    ref = run_phasefield(case, tmp_path / "ref", progress=None)
+    assert ref["status"] == "ok"
+    a = pd.read_csv(tmp_path / "ref" / "history.csv")
+    b = pd.read_csv(tmp_path / "killed" / "history.csv")
+    assert list(b.stretch) == pytest.approx(list(a.stretch))
+    assert b.force.values == pytest.approx(a.force.values, rel=1e-4)
+    assert b.min_z.values == pytest.approx(a.min_z.values, abs=1e-3)

@@ -12,6 +12,7 @@ Output directory:
 """
 
 import copy
+import shutil
 import time
 
 import numpy as np
@@ -21,6 +22,7 @@ import dolfinx.fem as fem
 
 from . import compat as C
 from . import config as cfgmod
+from .checkpoint import Checkpoint
 from .domain import Domain
 from .errors import InputError, SolveError
 from .geometry import build_mesh
@@ -119,10 +121,12 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
     lams = cfgmod.stretches(cfg)
     fr, sc = cfg["fracture"], cfg["solver"]
     t_start = time.perf_counter()
+    ckpt = Checkpoint(out_dir, cfg, comm)
+    resumed = ckpt.load()
     with atomic_directory(out_dir, comm) as work:
         if mesh_path is None:
-            mesh_path = work / "mesh.msh"
-            if comm.rank == 0:
+            mesh_path = ckpt.mesh_path
+            if comm.rank == 0 and (resumed is None or not mesh_path.exists()):
                 build_mesh(geom, mesh_path)
             comm.barrier()
         domain = Domain.from_msh(mesh_path, comm)
@@ -140,6 +144,11 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
                               max_passes=sc["max_passes"], acceleration=sc["acceleration"])
         origin = (0.0, geom.yc)
         rows, status, why = [], "ok", "reached the last stretch"
+        if resumed is not None:
+            rows, load, arrays = resumed
+            pf.restore(load, **arrays)
+            if progress and comm.rank == 0:
+                progress(f"resuming from the checkpoint at λ = {1.0 + load:.4f} ({len(rows)} steps done)")
         stop_growth = cfg["stop"]["arm_growth"]
 
         class Done(Exception):
@@ -161,11 +170,15 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
                 progress(f"λ = {row['stretch']:.4f}  force = {row['force']:.4g} N/mm  growth H/V = "
                          f"{gh:.3g}/{gv:.3g} mm  min z = {row['min_z']:.3f}  passes {st.newton_iterations}"
                          f"  {st.wall_time:.1f} s")
+            ckpt.save(rows, t, **pf.state())
             if stop_growth is not None and max(gh, gv) >= stop_growth:
                 raise Done()
 
         try:
-            pf.ramp([lam - 1.0 for lam in lams], record, max_cutbacks=sc["max_cutbacks"])
+            todo = [lam - 1.0 for lam in lams if lam - 1.0 > pf.current_load + 1e-12]
+            if rows and stop_growth is not None and max(rows[-1]["growth_H"], rows[-1]["growth_V"]) >= stop_growth:
+                raise Done()
+            pf.ramp(todo, record, max_cutbacks=sc["max_cutbacks"])
         except Done:
             why = f"an arm grew by {stop_growth:g} mm"
         except SolveError as err:
@@ -177,6 +190,7 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
         if cfg["output"]["picture"] and comm.size == 1:
             picture(pf, work / "z.png", rows[-1]["stretch"] if rows else 1.0)
         sidecar = {"kind": "phasefield", "status": status, "stopped": why,
+                   "resumed_from": None if resumed is None else 1.0 + resumed[1],
                    "last_stretch": rows[-1]["stretch"] if rows else 1.0,
                    "first_growth": next(({"stretch": r["stretch"], "arm": r["leading_arm"]}
                                          for r in rows if r["leading_arm"] != "none"), None),
@@ -189,6 +203,8 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
         if comm.rank == 0:
             write_table(work / "history.csv", COLUMNS, rows)
             write_json(work / "phasefield.json", sidecar)
+            shutil.copy(mesh_path, work / "mesh.msh")
+    ckpt.remove()
     return sidecar
 
 

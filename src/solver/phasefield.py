@@ -187,6 +187,26 @@ class PhaseFieldSolver:
     def ramp(self, targets, on_target=None, **options):
         return loading.ramp(self, targets, on_target, **options)
 
+    # ---------------------------------------------------------------- checkpoint
+    def state(self):
+        """Local arrays that determine the solver state after a completed step."""
+        el = self.elastic
+        return {"w": el.x.array.copy(), "z": self.z.x.array.copy(), "z_step": self.z_step.copy(),
+                "r0": np.array(el._r0 if el._r0 is not None else np.nan)}
+
+    def restore(self, load, w, z, z_step, r0):
+        el = self.elastic
+        el.x.array[:] = w
+        el.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
+        el.set_load(load)
+        el.current_load = load
+        el._history = [(load, el.x.array.copy())]
+        el._r0 = None if np.isnan(r0) else float(r0)
+        self.z.x.array[:] = z
+        self.z.x.scatter_forward()
+        self.z_step = z_step.copy()
+        self.current_load = load
+
     # ---------------------------------------------------------------- outputs
     def energies(self):
         """{"elastic", "dissipated"} of the model, N (per unit depth, N·mm/mm)."""
