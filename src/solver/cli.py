@@ -60,7 +60,13 @@ def main(argv=None):
         if name in ("jcurve", "phasefield"):
             p.add_argument("--mesh", help="use this .msh instead of meshing (must match geometry)")
             p.add_argument("--quiet", action="store_true", help="no progress lines")
+            p.add_argument("--debug", action="store_true", help="solver details (staggered passes)")
     args = ap.parse_args(argv)
+    if getattr(args, "debug", False):
+        import logging
+
+        logging.basicConfig(level=logging.WARNING, format="%(message)s")
+        logging.getLogger("solver").setLevel(logging.DEBUG)
     try:
         case = load_case(args.config, args.set)
         if args.command == "mesh":

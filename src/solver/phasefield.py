@@ -14,6 +14,8 @@ fixed u, until z stops changing. Irreversibility is strict (z ≤ z of the last 
 "threshold" freezes only where z ≤ 0.05, as the group's own codes do.
 """
 
+import logging
+import math
 import time
 
 import numpy as np
@@ -32,6 +34,7 @@ from .nucleation import nominal_stresses, principal_stretches_plane_strain
 
 IRREVERSIBILITY = ("strict", "threshold")
 BROKEN = 0.05   # z below this counts as broken (extents, threshold irreversibility)
+log = logging.getLogger(__name__)
 
 
 class PhaseFieldSolver:
@@ -158,6 +161,8 @@ class PhaseFieldSolver:
                 self._solve_z()
                 change = self.comm.allreduce(float(np.abs(self.z.x.array[:n] - z_old[:n]).max(initial=0.0)),
                                              op=MPI.MAX)
+                log.debug("λ−1 = %.6g pass %d: max|Δz| = %.3g, min z = %.4f", t, k, change,
+                          self.z.x.array.min())
                 if change < self.tol_z:
                     break
                 if accel is not None:   # extrapolate the fixed point z = G(z), kept in bounds
@@ -233,7 +238,9 @@ class PhaseFieldSolver:
 
 class Anderson:
     """Anderson acceleration (type II, depth m) of a fixed-point iteration x ← G(x), on the
-    owned entries of a distributed vector; least squares by the normal equations (m ≤ 10)."""
+    owned entries of a distributed vector; least squares by the normal equations (m ≤ 10).
+    The history restarts whenever the fixed-point residual grows (bounds can make the
+    extrapolation overshoot)."""
 
     def __init__(self, depth, comm):
         self.m, self.comm = depth, comm
@@ -245,12 +252,16 @@ class Anderson:
     def update(self, x, g):
         """x: the iterate that was mapped, g = G(x); returns the next iterate."""
         f = g - x
+        norm = math.sqrt(self._dot(f, f))
         if self.last is not None:
-            f0, g0 = self.last
-            self.dF.append(f - f0)
-            self.dG.append(g - g0)
-            self.dF, self.dG = self.dF[-self.m:], self.dG[-self.m:]
-        self.last = (f, g)
+            f0, g0, norm0 = self.last
+            if norm > norm0:      # safeguard: the extrapolation did not help, restart plain
+                self.dF, self.dG = [], []
+            else:
+                self.dF.append(f - f0)
+                self.dG.append(g - g0)
+                self.dF, self.dG = self.dF[-self.m:], self.dG[-self.m:]
+        self.last = (f, g, norm)
         if not self.dF:
             return g
         A = np.array([[self._dot(a, b) for b in self.dF] for a in self.dF])
