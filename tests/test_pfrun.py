@@ -83,3 +83,31 @@ def test_killed_run_resumes_from_its_checkpoint(tmp_path):
     assert list(b.stretch) == pytest.approx(list(a.stretch))
     assert b.force.values == pytest.approx(a.force.values, rel=1e-4)
     assert b.min_z.values == pytest.approx(a.min_z.values, abs=1e-3)
+
+
+@pytest.mark.mpi
+def test_two_ranks_give_the_same_phase_field(tmp_path):
+    """mpirun -n 2 against one rank, with the tips damaging (min z ≈ 0.84): same history."""
+    import os
+    import subprocess
+    import sys
+
+    import yaml
+
+    case = {**SHORT, "geometry": {**SHORT["geometry"], "D": 10.0}, "material": {"nu": 0.4995},
+            "stretches": {"values": [1.006, 1.01, 1.012]}}
+    cfg = tmp_path / "case.yaml"
+    cfg.write_text(yaml.safe_dump(case))
+    env = {**os.environ, "OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+           "OMPI_MCA_btl": "^tcp", "OPENBLAS_NUM_THREADS": "1"}
+    for n, out in ((1, "one"), (2, "two")):
+        cmd = [sys.executable, "-m", "solver", "phasefield", "--config", str(cfg), "--quiet",
+               "--out", str(tmp_path / out)]
+        res = subprocess.run((["mpirun", "-n", "2"] if n == 2 else []) + cmd, env=env,
+                             capture_output=True, text=True, timeout=600)
+        assert res.returncode == 0, res.stderr[-2000:]
+    a = pd.read_csv(tmp_path / "one" / "history.csv")
+    b = pd.read_csv(tmp_path / "two" / "history.csv")
+    assert a.min_z.iloc[-1] < 0.9
+    for col in ("force", "dissipated_energy", "min_z"):
+        assert b[col].values == pytest.approx(a[col].values, rel=1e-6)
