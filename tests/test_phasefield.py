@@ -63,7 +63,7 @@ def test_bad_phase_field_input(kwargs, key):
         PhaseFieldSolver(rectangle_domain(nx=2, ny=2), MAT, NUC, BAR_BCS, **kwargs)
 
 
-def notched_strip(tmp, acceleration):
+def notched_strip(tmp, acceleration, switch="implicit"):
     """Quarter of a strip with a centre crack under a nominal traction: a damage zone grows at
     the tip over two load steps (0.6 and 0.8 of the Griffith load)."""
     from helpers import layer_domain, tada_griffith
@@ -77,7 +77,8 @@ def notched_strip(tmp, acceleration):
     nuc = DruckerPragerNucleation(mat, Strength.from_values(sts, sigma_hs=1.5 * sts), Gc, eps, eps / 5)
     sig_c = np.sqrt(Gc / tada_griffith(1.0, a, 6.0, mat))
     pf = PhaseFieldSolver(dom, mat, nuc, [Dirichlet("sym_x", 0), Dirichlet("sym_y", 1)],
-                          tractions=[Traction("top", (0.0, 1.0))], acceleration=acceleration)
+                          tractions=[Traction("top", (0.0, 1.0))], acceleration=acceleration,
+                          switch=switch)
     passes = []
     pf.ramp([0.6 * sig_c, 0.8 * sig_c], lambda t, st: passes.append(st.newton_iterations))
     out = sum(passes), pf.min_z(), pf.energies()["dissipated"]
@@ -94,3 +95,12 @@ def test_anderson_acceleration_saves_passes_same_result(tmp_path):
     assert fast[2] == pytest.approx(plain[2], rel=3e-3)
     assert plain[1] < 0.8            # the tip has damaged
     assert fast[0] <= 0.6 * plain[0]
+
+
+def test_lagged_compression_switch_gives_the_same_state(tmp_path):
+    """Holding the (1 − sgn I₁) switch fixed during the passes and updating it between rounds
+    ends in the same state as the implicit switch (to the staggered tolerance)."""
+    implicit = notched_strip(tmp_path, "anderson")
+    lagged = notched_strip(tmp_path, "anderson", switch="lagged")
+    assert lagged[1] == pytest.approx(implicit[1], abs=5e-4)
+    assert lagged[2] == pytest.approx(implicit[2], rel=3e-3)

@@ -131,18 +131,25 @@ class DruckerPragerNucleation:
                       - 2.0 * self.W_hs / (math.sqrt(3) * shs) + 2.0 * math.sqrt(3) * self.W_ts / sts)
         self.constant = 3.0 * dG / 8.0     # (3/8) δ^ε G_c / ε, MPa
 
-    def ce(self, s, z, W):
-        """c_e from the *undegraded* principal nominal stresses s, phase field z and W."""
-        I1, J2 = invariants(tuple(z ** 2 * si for si in s))
+    @staticmethod
+    def compression_switch(s):
+        """1 − √(I₁²)/I₁ of the stresses s: 2 in compression (I₁ < 0), else 0 (no 0/0)."""
+        I1 = s[0] + s[1] + s[2]
         if isinstance(I1, (float, np.floating, int)):
-            compressive = 2.0 if I1 < 0 else 0.0
-            return self.beta2 * math.sqrt(J2) + self.beta1 * I1 + z * compressive * W
-        compressive = ufl.conditional(ufl.lt(I1, 0.0), 2.0, 0.0)   # 1 − √(I₁²)/I₁, no 0/0
-        return self.beta2 * ufl.sqrt(J2 + 1e-30) + self.beta1 * I1 + z * compressive * W
+            return 2.0 if I1 < 0 else 0.0
+        return ufl.conditional(ufl.lt(I1, 0.0), 2.0, 0.0)
 
-    def driving(self, s, z, W):
+    def ce(self, s, z, W, switch=None):
+        """c_e from the *undegraded* principal nominal stresses s, phase field z and W.
+        `switch` replaces the compression switch (e.g. a field lagged by the solver)."""
+        I1, J2 = invariants(tuple(z ** 2 * si for si in s))
+        switch = self.compression_switch(s) if switch is None else switch
+        root = math.sqrt(J2) if isinstance(J2, (float, np.floating, int)) else ufl.sqrt(J2 + 1e-30)
+        return self.beta2 * root + self.beta1 * I1 + z * switch * W
+
+    def driving(self, s, z, W, switch=None):
         """2zW − c_e − (3/8)δ^εG_c/ε: > 0 where an intact point (z = 1) wants to break."""
-        return 2.0 * z * W - self.ce(s, z, W) - self.constant
+        return 2.0 * z * W - self.ce(s, z, W, switch) - self.constant
 
     def describe(self):
         return {"sigma_ts": self.strength.sigma_ts, "sigma_hs": self.strength.sigma_hs,

@@ -40,7 +40,8 @@ PHASEFIELD_DEFAULTS = {
                  "h_over_eps": 0.2, "eta": 1e-5, "eta_kappa": None, "irreversibility": "strict"},
     "stretches": {"stop": 1.2, "num": 40, "values": None},
     "stop": {"arm_growth": None},
-    "solver": {"tol_z": 1e-4, "max_passes": 200, "acceleration": "anderson", "max_cutbacks": 8},
+    "solver": {"tol_z": 1e-4, "max_passes": 200, "acceleration": "anderson", "max_cutbacks": 8,
+               "switch": "implicit"},
     "output": {"fields": True, "picture": True},
 }
 COLUMNS = ["stretch", "force", "elastic_energy", "dissipated_energy", "extent_x", "extent_y",
@@ -70,6 +71,8 @@ def resolve_phasefield(given):
     cfgmod.resolve_jcurve(jc, check_j=False)     # geometry, material and λ checks
     if cfg["solver"]["acceleration"] not in ("anderson", "none"):
         raise InputError("solver.acceleration", cfg["solver"]["acceleration"], "one of anderson, none")
+    if cfg["solver"]["switch"] not in ("implicit", "lagged"):
+        raise InputError("solver.switch", cfg["solver"]["switch"], "one of implicit, lagged")
     if cfg["fracture"]["irreversibility"] not in ("strict", "threshold"):
         raise InputError("fracture.irreversibility", cfg["fracture"]["irreversibility"], "one of strict, threshold")
     return cfg
@@ -141,7 +144,8 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
         pf = PhaseFieldSolver(domain, mat, nuc, layer_conditions(geom), z_intact=plates,
                               formulation=cfg["formulation"], eta=fr["eta"], eta_kappa=fr["eta_kappa"],
                               irreversibility=fr["irreversibility"], tol_z=sc["tol_z"],
-                              max_passes=sc["max_passes"], acceleration=sc["acceleration"])
+                              max_passes=sc["max_passes"], acceleration=sc["acceleration"],
+                              switch=sc["switch"])
         origin = (0.0, geom.yc)
         rows, status, why = [], "ok", "reached the last stretch"
         if resumed is not None:

@@ -43,7 +43,7 @@ class PhaseFieldSolver:
     def __init__(self, domain, material, nucleation, dirichlet=(), z_intact=(),
                  formulation="mixed", eta=1e-5, eta_kappa=None, irreversibility="strict",
                  tol_z=1e-4, max_passes=200, max_growth=None, acceleration="anderson",
-                 anderson_depth=5, **elastic_options):
+                 anderson_depth=5, switch="implicit", max_switch_rounds=3, **elastic_options):
         if irreversibility not in IRREVERSIBILITY:
             raise InputError("irreversibility", irreversibility, f"one of {IRREVERSIBILITY}")
         if not eta > 0:
@@ -57,6 +57,9 @@ class PhaseFieldSolver:
         if acceleration not in ("anderson", "none"):
             raise InputError("acceleration", acceleration, "one of anderson, none")
         self.acceleration, self.anderson_depth = acceleration, int(anderson_depth)
+        if switch not in ("implicit", "lagged"):
+            raise InputError("switch", switch, "one of implicit, lagged")
+        self.switch_mode, self.max_switch_rounds = switch, int(max_switch_rounds)
         msh = domain.mesh
         self.comm = msh.comm
         self.Vz = C.functionspace(msh, "Lagrange", 1)
@@ -77,8 +80,17 @@ class PhaseFieldSolver:
         s = nominal_stresses(material, (l1, l2, 1.0), el.p)
         nuc = nucleation
         y, dz = ufl.TestFunction(self.Vz), ufl.TrialFunction(self.Vz)
+        # The compression switch (1 − sgn I₁) of c_e is discontinuous in u; near a crack tip,
+        # where W is large, flipping it inside the staggered passes can trap them in a cycle.
+        # "lagged" holds it cell-wise fixed during the passes and updates it between rounds.
+        switch_field = None
+        if self.switch_mode == "lagged":
+            V0 = C.functionspace(msh, "DG", 0)
+            self.switch = fem.Function(V0)
+            self._switch_expr = fem.Expression(nuc.compression_switch(s), V0.element.interpolation_points())
+            switch_field = self.switch
         R = (0.75 * nuc.eps * nuc.delta * nuc.Gc * ufl.inner(ufl.grad(z), ufl.grad(y))
-             + nuc.driving(s, z, W) * y) * dx
+             + nuc.driving(s, z, W, switch_field) * y) * dx
         self.R_form = fem.form(R)
         self.J_form = fem.form(ufl.derivative(R, z, dz))
         self.bcs_z = [fem.dirichletbc(PETSc.ScalarType(1.0),
@@ -144,34 +156,56 @@ class PhaseFieldSolver:
         return its
 
     # ---------------------------------------------------------------- one load step
+    def _update_switch(self):
+        """Re-evaluate the lagged compression switch; returns the number of cells that flipped."""
+        old = self.switch.x.array.copy()
+        self.switch.interpolate(self._switch_expr)
+        return self.comm.allreduce(int(np.count_nonzero(old != self.switch.x.array)), op=MPI.SUM)
+
+    def _passes(self, t):
+        """Staggered passes at load t until max|Δz| < tol_z; returns their number."""
+        accel = Anderson(self.anderson_depth, self.comm) if self.acceleration == "anderson" else None
+        n = self.n_owned
+        for k in range(1, self.max_passes + 1):
+            t0 = time.perf_counter()
+            self.stats["u_newton"] += self.elastic.solve(t)
+            self.timings["u"] += time.perf_counter() - t0
+            z_old = self.z.x.array.copy()
+            self._solve_z()
+            change = self.comm.allreduce(float(np.abs(self.z.x.array[:n] - z_old[:n]).max(initial=0.0)),
+                                         op=MPI.MAX)
+            if log.isEnabledFor(logging.DEBUG):
+                i = int(np.argmax(np.abs(self.z.x.array[:n] - z_old[:n]))) if n else 0
+                log.debug("λ−1 = %.6g pass %d: max|Δz| = %.3g at (%.4f, %.4f), min z = %.4f",
+                          t, k, change, *self.coords[i], self.z.x.array.min())
+            if change < self.tol_z:
+                return k
+            if accel is not None:   # extrapolate the fixed point z = G(z), kept in bounds
+                z_new = accel.update(z_old[:n], self.z.x.array[:n].copy())
+                self.z.x.array[:n] = np.clip(z_new, 0.0, self.ub.array)
+                self.z.x.scatter_forward()
+        raise SolveError(f"staggered iterations did not converge in {self.max_passes} "
+                         f"passes (last max|Δz| = {change:.2g})", self.current_load)
+
     def solve(self, t):
-        """Staggered passes at load t until max|Δz| < tol_z; returns the number of passes.
-        On failure u and z are restored and SolveError is raised."""
+        """One load step at t; returns the number of staggered passes. On failure u and z are
+        restored and SolveError is raised."""
         z_start = self.z.x.array.copy()
         broken_before = self.broken_extent()
         self._upper_bound()
-        accel = Anderson(self.anderson_depth, self.comm) if self.acceleration == "anderson" else None
-        n = self.n_owned
+        k = 0
         try:
-            for k in range(1, self.max_passes + 1):
-                t0 = time.perf_counter()
-                self.stats["u_newton"] += self.elastic.solve(t)
-                self.timings["u"] += time.perf_counter() - t0
-                z_old = self.z.x.array.copy()
-                self._solve_z()
-                change = self.comm.allreduce(float(np.abs(self.z.x.array[:n] - z_old[:n]).max(initial=0.0)),
-                                             op=MPI.MAX)
-                log.debug("λ−1 = %.6g pass %d: max|Δz| = %.3g, min z = %.4f", t, k, change,
-                          self.z.x.array.min())
-                if change < self.tol_z:
-                    break
-                if accel is not None:   # extrapolate the fixed point z = G(z), kept in bounds
-                    z_new = accel.update(z_old[:n], self.z.x.array[:n].copy())
-                    self.z.x.array[:n] = np.clip(z_new, 0.0, self.ub.array)
-                    self.z.x.scatter_forward()
+            if self.switch_mode == "lagged":
+                self._update_switch()
+                for _ in range(self.max_switch_rounds):
+                    k += self._passes(t)
+                    flips = self._update_switch()
+                    if not flips:
+                        break
+                    log.debug("λ−1 = %.6g: compression switch flipped in %d cells", t, flips)
+                self.stats["switch_flips_left"] = self.stats.get("switch_flips_left", 0) + flips
             else:
-                raise SolveError(f"staggered iterations did not converge in {self.max_passes} "
-                                 f"passes (last max|Δz| = {change:.2g})", self.current_load)
+                k = self._passes(t)
             if self.max_growth is not None:
                 grown = max(a - b for a, b in zip(self.broken_extent(), broken_before))
                 if grown > self.max_growth and t - self.current_load > 0:
