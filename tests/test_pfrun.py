@@ -15,7 +15,7 @@ SHORT = {"geometry": {"crack": "cross", "a": 0.1, "D": 4.0, "H": 1.0},
 
 
 @pytest.mark.parametrize("change, key", [
-    ({"fracture": {"sigma_hs": 0.3}}, "sigma_hs"),            # 3σ_hs > σ_ts violated
+    ({"fracture": {"sigma_hs": 0.3}}, "fracture.sigma_hs"),   # 3σ_hs > σ_ts violated
     ({"fracture": {"eps": 0.2}}, "fracture.eps"),             # ε >= a
     ({"fracture": {"eta": 0.0}}, "fracture.eta"),
     ({"fracture": {"h_over_eps": 0.5}}, "fracture.h_over_eps"),   # h does not resolve ε

@@ -57,7 +57,10 @@ def resolve_phasefield(given):
     if fr["h_over_eps"] > 0.34:
         raise InputError("fracture.h_over_eps", fr["h_over_eps"], "the element size on the crack paths "
                          "must resolve ε: h/ε <= 1/3 (1/5 recommended)")
-    Strength.from_values(fr["sigma_ts"], sigma_hs=fr["sigma_hs"], sigma_cs=fr["sigma_cs"])
+    try:
+        Strength.from_values(fr["sigma_ts"], sigma_hs=fr["sigma_hs"], sigma_cs=fr["sigma_cs"])
+    except InputError as err:
+        raise InputError(f"fracture.{err.key}", err.value, err.allowed) from None
     g = cfg["geometry"]
     if g["crack"] == "none":
         raise InputError("geometry.crack", "none", "the layer phase-field runs need a pre-crack")
