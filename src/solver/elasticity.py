@@ -144,6 +144,12 @@ class HyperelasticSolver:
     def _assemble_residual(self, snes, x, b):
         t0 = time.perf_counter()
         assembly.set_state(x, self.x)
+        if self.min_jacobian() <= 0.0:
+            # outside the domain of W (ln J): an infinite residual makes the line search
+            # backtrack instead of accepting an inverted state
+            b.set(np.inf)
+            self.timings["residual"] += time.perf_counter() - t0
+            return
         assembly.residual(b, self.residual_form, self.jacobian_form, self.bcs, self.x)
         self.timings["residual"] += time.perf_counter() - t0
 
