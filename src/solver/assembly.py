@@ -7,6 +7,21 @@ import dolfinx.fem.petsc as fpetsc
 from . import compat as C
 
 
+def make_snes(comm, prefix, defaults, residual_cb, b, jacobian_cb, A):
+    """A SNES with `defaults` as PETSc options under `prefix` (options the user already gave
+    win), wired to the residual/Jacobian callbacks and the vectors/matrices made once."""
+    snes = PETSc.SNES().create(comm)
+    snes.setOptionsPrefix(prefix)
+    opts = PETSc.Options()
+    for k, v in defaults.items():
+        if not opts.hasName(prefix + k):
+            opts[prefix + k] = v
+    snes.setFromOptions()
+    snes.setFunction(residual_cb, b)
+    snes.setJacobian(jacobian_cb, A)
+    return snes
+
+
 def set_state(x, state):
     """Copy the SNES vector x into the Function vector `state` (the line search evaluates at
     its own work vectors, which must not overwrite the iterate) and update ghosts."""

@@ -142,14 +142,6 @@ def geometry_dofmap(msh):
     return np.asarray(dm)
 
 
-def write_meshtags(xf, tags, msh):
-    """XDMFFile.write_meshtags: 0.9 also wants the mesh geometry."""
-    if LEGACY:
-        xf.write_meshtags(tags)
-    else:
-        xf.write_meshtags(tags, msh.geometry)
-
-
 def write_function_xdmf(path, msh, functions, t=0.0, mode="w"):
     """Write Functions to XDMF, interpolated to P1 first (0.9 refuses higher-degree output)."""
     from dolfinx.io import XDMFFile

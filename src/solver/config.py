@@ -23,7 +23,7 @@ JCURVE_DEFAULTS = {
 }
 
 
-def _merge(defaults, given, path):
+def merge(defaults, given, path):
     if not isinstance(given, dict):
         raise InputError(path or "case", given, "must be a mapping of keys to values")
     out = copy.deepcopy(defaults)
@@ -32,13 +32,13 @@ def _merge(defaults, given, path):
         if key not in defaults:
             raise InputError(where, value, f"unknown key; allowed keys here: {sorted(defaults)}")
         if isinstance(defaults[key], dict):
-            out[key] = _merge(defaults[key], value if value is not None else {}, where)
+            out[key] = merge(defaults[key], value if value is not None else {}, where)
         else:
             out[key] = value
     return out
 
 
-def _number(cfg, path, positive=False, integer=False, optional=False):
+def check_number(cfg, path, positive=False, integer=False, optional=False):
     section, key = path.split(".")
     v = cfg[section][key]
     if v is None and optional:
@@ -53,16 +53,16 @@ def _number(cfg, path, positive=False, integer=False, optional=False):
 def resolve_jcurve(given, check_j=True):
     """Full jcurve case from a partial mapping; raises InputError on any bad key or value.
     check_j: also check that the J-integral domains fit the tip mesh."""
-    cfg = _merge(JCURVE_DEFAULTS, given or {}, "")
+    cfg = merge(JCURVE_DEFAULTS, given or {}, "")
     for p in ("geometry.D", "geometry.H", "geometry.a", "geometry.h_tip", "geometry.grading",
               "material.mu", "solver.rtol", "solver.atol"):
-        _number(cfg, p, positive=True)
+        check_number(cfg, p, positive=True)
     for p in ("geometry.d", "geometry.h_max", "geometry.r_tip", "geometry.h_corner", "material.alpha"):
-        _number(cfg, p, positive=True, optional=True)
-    _number(cfg, "material.nu")
+        check_number(cfg, p, positive=True, optional=True)
+    check_number(cfg, "material.nu")
     for p in ("solver.max_iterations", "solver.max_cutbacks"):
-        _number(cfg, p, integer=True)
-    _number(cfg, "solver.quadrature_degree", positive=True, integer=True, optional=True)
+        check_number(cfg, p, integer=True)
+    check_number(cfg, "solver.quadrature_degree", positive=True, integer=True, optional=True)
     if cfg["formulation"] not in ("mixed", "p1", "p2"):
         raise InputError("formulation", cfg["formulation"], "must be one of mixed, p1, p2")
     doms = cfg["j_domains"]

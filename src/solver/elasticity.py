@@ -89,8 +89,8 @@ class HyperelasticSolver:
         self.P = ufl.diff(self.W_density, self.F)
         external = 0
         for tr in tractions:
-            tag = domain.names.get(tr.boundary, (None, None))[1]
             domain.facets(tr.boundary)  # validates the name
+            tag = domain.names[tr.boundary][1]
             T = ufl.as_vector([PETSc.ScalarType(c) for c in tr.per_load])
             external = external + self.load * ufl.dot(T, self.u) * self.ds(tag)
         self.Pi = self.W_density * self.dx - external
@@ -100,9 +100,8 @@ class HyperelasticSolver:
         self.jacobian_form = fem.form(ufl.derivative(self.residual, self.w, trial))
         self.energy_form = fem.form(self.Pi)
 
-        self._bc_specs = list(dirichlet)
         self.bcs, self._bc_dofs, self._bc_values = [], {}, []
-        for spec in self._bc_specs:
+        for spec in dirichlet:
             comps = range(2) if spec.component is None else [spec.component]
             for c in comps:
                 sub = self.V.sub(c)
@@ -119,19 +118,13 @@ class HyperelasticSolver:
         # SNES iterates on its own vector: the line search evaluates trial points, which are
         # copied into the state Function, and must not overwrite the iterate itself
         self.x_snes = self.x.copy()
-        self.snes = PETSc.SNES().create(self.comm)
-        self.snes.setOptionsPrefix(petsc_prefix)
-        opts = PETSc.Options()
-        for k, v in {"snes_type": "newtonls", "snes_linesearch_type": "bt",
-                     # the Jacobian is a Hessian (symmetric, indefinite for u–p): MUMPS LDLᵀ
-                     # is ~25 % faster than LU here with identical results
-                     "ksp_type": "preonly", "pc_type": "cholesky",
-                     "pc_factor_mat_solver_type": "mumps"}.items():
-            if not opts.hasName(petsc_prefix + k):   # PETSc options given by the user win
-                opts[petsc_prefix + k] = v
-        self.snes.setFromOptions()
-        self.snes.setFunction(self._assemble_residual, self.b)
-        self.snes.setJacobian(self._assemble_jacobian, self.A)
+        # the Jacobian is a Hessian (symmetric, indefinite for u–p): MUMPS LDLᵀ is ~25 %
+        # faster than LU here with identical results
+        self.snes = assembly.make_snes(
+            self.comm, petsc_prefix,
+            {"snes_type": "newtonls", "snes_linesearch_type": "bt", "ksp_type": "preonly",
+             "pc_type": "cholesky", "pc_factor_mat_solver_type": "mumps"},
+            self._assemble_residual, self.b, self._assemble_jacobian, self.A)
         self.snes.setTolerances(rtol=rtol, atol=atol, stol=0.0, max_it=max_iterations)
         self.snes.setConvergenceTest(self._converged)
 
@@ -144,7 +137,8 @@ class HyperelasticSolver:
     def _assemble_residual(self, snes, x, b):
         t0 = time.perf_counter()
         assembly.set_state(x, self.x)
-        if self.min_jacobian() <= 0.0:
+        self._min_J = self.min_jacobian()
+        if self._min_J <= 0.0:
             # outside the domain of W (ln J): an infinite residual makes the line search
             # backtrack instead of accepting an inverted state
             b.set(np.inf)
@@ -209,14 +203,15 @@ class HyperelasticSolver:
         self.timings["solve"] += time.perf_counter() - t0
         reason = self.snes.getConvergedReason()
         its = self.snes.getIterationNumber()
-        ok = reason > 0 and np.all(np.isfinite(self.x.array))
-        min_J = self.min_jacobian() if ok else np.nan
-        if not ok or not min_J > 0:
+        # the residual at the returned state was evaluated last, with its min det F
+        min_J = self._min_J
+        ok = reason > 0 and np.all(np.isfinite(self.x.array)) and min_J > 0
+        if not ok:
             self.x.array[:] = saved
             self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
             self.set_load(self.current_load)
-            why = (f"Newton did not converge ({_reason_name(reason)}, {its} iterations)"
-                   if not ok else f"element inversion: min det F = {min_J:.3g} <= 0")
+            why = (f"element inversion: min det F = {min_J:.3g} <= 0" if not min_J > 0 else
+                   f"Newton did not converge ({_reason_name(reason)}, {its} iterations)")
             raise SolveError(why, last_load=self.current_load)
         self.current_load = t
         if self._history and self._history[-1][0] == t:   # re-solve at the same load

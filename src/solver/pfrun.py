@@ -29,7 +29,7 @@ from .geometry import build_mesh
 from .layer import force_factor, layer_conditions
 from .nucleation import DruckerPragerNucleation, Strength
 from .output import atomic_directory, write_json, write_table
-from .phasefield import PhaseFieldSolver
+from .phasefield import PhaseFieldSolver, check_options
 from .provenance import versions
 
 PHASEFIELD_DEFAULTS = {
@@ -50,10 +50,10 @@ COLUMNS = ["stretch", "force", "elastic_energy", "dissipated_energy", "extent_x"
 
 def resolve_phasefield(given):
     """Full phase-field case; InputError names any bad key or value."""
-    cfg = cfgmod._merge(PHASEFIELD_DEFAULTS, given or {}, "")
+    cfg = cfgmod.merge(PHASEFIELD_DEFAULTS, given or {}, "")
     fr = cfg["fracture"]
     for key in ("Gc", "eps", "h_over_eps", "eta"):
-        cfgmod._number(cfg, f"fracture.{key}", positive=True)
+        cfgmod.check_number(cfg, f"fracture.{key}", positive=True)
     if fr["h_over_eps"] > 0.34:
         raise InputError("fracture.h_over_eps", fr["h_over_eps"], "the element size on the crack paths "
                          "must resolve ε: h/ε <= 1/3 (1/5 recommended)")
@@ -72,12 +72,10 @@ def resolve_phasefield(given):
     jc["geometry"].pop("path_length")
     jc["geometry"]["h_tip"] = fr["h_over_eps"] * fr["eps"]
     cfgmod.resolve_jcurve(jc, check_j=False)     # geometry, material and λ checks
-    if cfg["solver"]["acceleration"] not in ("anderson", "none"):
-        raise InputError("solver.acceleration", cfg["solver"]["acceleration"], "one of anderson, none")
-    if cfg["solver"]["switch"] not in ("implicit", "lagged"):
-        raise InputError("solver.switch", cfg["solver"]["switch"], "one of implicit, lagged")
-    if cfg["fracture"]["irreversibility"] not in ("strict", "threshold"):
-        raise InputError("fracture.irreversibility", cfg["fracture"]["irreversibility"], "one of strict, threshold")
+    check_options(acceleration=cfg["solver"]["acceleration"], switch=cfg["solver"]["switch"],
+                  prefix="solver.")
+    check_options(irreversibility=fr["irreversibility"], eta=fr["eta"], eta_kappa=fr["eta_kappa"],
+                  prefix="fracture.")
     return cfg
 
 

@@ -33,6 +33,21 @@ from .errors import InputError, SolveError
 from .nucleation import nominal_stresses, principal_stretches_plane_strain
 
 IRREVERSIBILITY = ("strict", "threshold")
+ACCELERATIONS = ("anderson", "none")
+SWITCHES = ("implicit", "lagged")
+
+
+def check_options(irreversibility="strict", acceleration="anderson", switch="implicit",
+                  eta=1e-5, eta_kappa=None, prefix=""):
+    """Raise InputError (key with `prefix`) for a bad phase-field solver option."""
+    for key, value, allowed in (("irreversibility", irreversibility, IRREVERSIBILITY),
+                                ("acceleration", acceleration, ACCELERATIONS),
+                                ("switch", switch, SWITCHES)):
+        if value not in allowed:
+            raise InputError(prefix + key, value, f"one of {', '.join(allowed)}")
+    for key, value in (("eta", eta), ("eta_kappa", eta if eta_kappa is None else eta_kappa)):
+        if not (isinstance(value, (int, float)) and value > 0):
+            raise InputError(prefix + key, value, "the residual stiffness must be > 0")
 BROKEN = 0.05   # z below this counts as broken (extents, threshold irreversibility)
 log = logging.getLogger(__name__)
 
@@ -44,21 +59,12 @@ class PhaseFieldSolver:
                  formulation="mixed", eta=1e-5, eta_kappa=None, irreversibility="strict",
                  tol_z=1e-4, max_passes=200, max_growth=None, acceleration="anderson",
                  anderson_depth=5, switch="implicit", max_switch_rounds=3, **elastic_options):
-        if irreversibility not in IRREVERSIBILITY:
-            raise InputError("irreversibility", irreversibility, f"one of {IRREVERSIBILITY}")
-        if not eta > 0:
-            raise InputError("eta", eta, "the residual stiffness must be > 0")
+        check_options(irreversibility, acceleration, switch, eta, eta_kappa)
         eta_kappa = eta if eta_kappa is None else eta_kappa
-        if not eta_kappa > 0:
-            raise InputError("eta_kappa", eta_kappa, "the residual stiffness must be > 0")
         self.domain, self.material, self.nuc = domain, material, nucleation
         self.irreversibility, self.tol_z, self.max_passes = irreversibility, tol_z, max_passes
         self.max_growth = max_growth
-        if acceleration not in ("anderson", "none"):
-            raise InputError("acceleration", acceleration, "one of anderson, none")
         self.acceleration, self.anderson_depth = acceleration, int(anderson_depth)
-        if switch not in ("implicit", "lagged"):
-            raise InputError("switch", switch, "one of implicit, lagged")
         self.switch_mode, self.max_switch_rounds = switch, int(max_switch_rounds)
         msh = domain.mesh
         self.comm = msh.comm
@@ -107,17 +113,10 @@ class PhaseFieldSolver:
         self.z_iter = self.zx.copy()              # SNES iterate (see the elasticity solver)
         self.lb, self.ub = self.zx.duplicate(), self.zx.duplicate()
         self.lb.set(0.0)
-        self.snes = PETSc.SNES().create(self.comm)
-        prefix = "pf_z_"
-        self.snes.setOptionsPrefix(prefix)
-        opts = PETSc.Options()
-        for k, v in {"snes_type": "vinewtonrsls", "ksp_type": "preonly", "pc_type": "lu",
-                     "pc_factor_mat_solver_type": "mumps"}.items():
-            if not opts.hasName(prefix + k):
-                opts[prefix + k] = v
-        self.snes.setFromOptions()
-        self.snes.setFunction(self._residual, self.b)
-        self.snes.setJacobian(self._jacobian, self.A)
+        self.snes = assembly.make_snes(
+            self.comm, "pf_z_", {"snes_type": "vinewtonrsls", "ksp_type": "preonly", "pc_type": "lu",
+                                 "pc_factor_mat_solver_type": "mumps"},
+            self._residual, self.b, self._jacobian, self.A)
         self.snes.setTolerances(rtol=1e-9, atol=1e-10, max_it=50)
         self.coords = self.Vz.tabulate_dof_coordinates()[:, :2]
         self.n_owned = self.Vz.dofmap.index_map.size_local
