@@ -21,6 +21,9 @@ SHORT = {"geometry": {"crack": "cross", "a": 0.1, "D": 4.0, "H": 1.0},
     ({"fracture": {"h_over_eps": 0.5}}, "fracture.h_over_eps"),   # h does not resolve ε
     ({"fracture": {"toughness": 1}}, "fracture.toughness"),
     ({"geometry": {"crack": "none"}}, "geometry.crack"),
+    ({"fracture": {"volumetric": "compression"}}, "fracture.volumetric"),
+    ({"solver": {"max_newton": 2.5}}, "solver.max_newton"),
+    ({"solver": {"tol_z": -1e-4}}, "solver.tol_z"),
 ])
 def test_bad_phasefield_input(change, key):
     case = {**SHORT, **{k: {**SHORT.get(k, {}), **v} for k, v in change.items()}}

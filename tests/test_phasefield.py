@@ -7,7 +7,7 @@ from scipy.optimize import brentq
 
 from helpers import rectangle_domain
 from solver.elasticity import Dirichlet
-from solver.errors import InputError
+from solver.errors import InputError, SolveError
 from solver.materials import NeoHookean
 from solver.nucleation import DruckerPragerNucleation, Strength, energy_principal, nominal_stresses
 from solver.phasefield import PhaseFieldSolver
@@ -104,3 +104,29 @@ def test_lagged_compression_switch_gives_the_same_state(tmp_path):
     lagged = notched_strip(tmp_path, "anderson", switch="lagged")
     assert lagged[1] == pytest.approx(implicit[1], abs=5e-4)
     assert lagged[2] == pytest.approx(implicit[2], rel=3e-3)
+
+
+def test_failed_step_restores_u_z_and_predictor():
+    """A step that fails (here: too few staggered passes) leaves u, its predictor history, z
+    and the load exactly as they were, so that the cut-back retry starts from the last
+    converged state: the retried step ends where a solver that never failed ends (1e-9)."""
+    lam_c = plane_strain_onset()
+    loads = [0.5 * (lam_c - 1.0), 0.9 * (lam_c - 1.0)]
+    target = 1.04 * lam_c - 1.0
+    ref = PhaseFieldSolver(rectangle_domain(L=1.0, H=0.2, nx=25, ny=5), MAT, NUC, BAR_BCS)
+    ref.ramp(loads)
+    ref.solve(target)
+    pf = PhaseFieldSolver(rectangle_domain(L=1.0, H=0.2, nx=25, ny=5), MAT, NUC, BAR_BCS, max_passes=1)
+    pf.ramp(loads)
+    before = (pf.elastic.x.array.copy(), [h[1].copy() for h in pf.elastic._history], pf.z.x.array.copy())
+    with pytest.raises(SolveError, match="staggered iterations did not converge"):
+        pf.solve(target)
+    assert pf.current_load == pf.elastic.current_load == loads[-1]
+    assert np.array_equal(pf.elastic.x.array, before[0]) and np.array_equal(pf.z.x.array, before[2])
+    assert all(np.array_equal(a, b[1]) for a, b in zip(before[1], pf.elastic._history))
+    pf.max_passes = 200
+    pf.solve(target)
+    assert ref.min_z() < 0.99
+    assert np.abs(pf.z.x.array - ref.z.x.array).max() < 1e-9
+    ref.destroy()
+    pf.destroy()

@@ -54,11 +54,14 @@ class HyperelasticSolver:
     """Stationary point of Π(u[, p]) = ∫ W dX − ∫ T·u dS under Dirichlet conditions.
 
     `degradation` = (g_iso, g_vol) multiplies the two parts of W (UFL expressions, e.g. of a
-    phase field that the caller updates between solves)."""
+    phase field that the caller updates between solves); `tension_only`, `ln_floor`: see
+    `materials.Material.energy`. `inversion_mask`: a UFL expression; det F ≤ 0 is rejected
+    only at quadrature points where it is > 0 (e.g. where the material is not broken)."""
 
     def __init__(self, domain, material, formulation="mixed", dirichlet=(), tractions=(),
                  quadrature_degree=None, rtol=1e-10, atol=1e-10, max_iterations=25,
-                 petsc_prefix="hyper_", degradation=(1.0, 1.0)):
+                 petsc_prefix="hyper_", degradation=(1.0, 1.0), tension_only=False,
+                 ln_floor=None, inversion_mask=None):
         if formulation not in FORMULATIONS:
             raise InputError("formulation", formulation, f"must be one of {FORMULATIONS}")
         self.domain, self.material, self.formulation = domain, material, formulation
@@ -85,7 +88,9 @@ class HyperelasticSolver:
 
         # energy, residual, Jacobian: the math as in physics.md
         self.F = ufl.variable(ufl.Identity(2) + ufl.grad(self.u))
-        self.W_density = material.energy(self.F, self.p, degradation=degradation)
+        self.W_density = material.energy(self.F, self.p, degradation=degradation,
+                                         tension_only=tension_only, ln_floor=ln_floor)
+        self.inversion_mask = inversion_mask
         self.P = ufl.diff(self.W_density, self.F)
         external = 0
         for tr in tractions:
@@ -186,7 +191,13 @@ class HyperelasticSolver:
             (t0, x0), (t1, x1) = self._history
             if t1 != t0:
                 s = (t - t1) / (t1 - t0)
-                self.x.array[:] = x1 + s * (x1 - x0)
+                for _ in range(4):   # an extrapolation that inverts elements is scaled back
+                    self.x.array[:] = x1 + s * (x1 - x0)
+                    self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
+                    if self.min_jacobian() > 0.0:
+                        return
+                    s *= 0.25
+                self.x.array[:] = x1
         self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
 
     def solve(self, t):
@@ -210,8 +221,12 @@ class HyperelasticSolver:
             self.x.array[:] = saved
             self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
             self.set_load(self.current_load)
-            why = (f"element inversion: min det F = {min_J:.3g} <= 0" if not min_J > 0 else
-                   f"Newton did not converge ({_reason_name(reason)}, {its} iterations)")
+            if reason > 0 and not min_J > 0:
+                why = f"Newton converged to an inverted state (min det F = {min_J:.3g})"
+            else:
+                why = f"Newton did not converge ({_reason_name(reason)}, {its} iterations)"
+                if not min_J > 0:
+                    why += f"; its last trial state was inverted (min det F = {min_J:.3g})"
             raise SolveError(why, last_load=self.current_load)
         self.current_load = t
         if self._history and self._history[-1][0] == t:   # re-solve at the same load
@@ -220,6 +235,17 @@ class HyperelasticSolver:
         self.timings["steps"] += 1
         self.last_iterations = its
         return its
+
+    def save(self):
+        """The converged state (to `rollback` to after a failed outer iteration)."""
+        return self.x.array.copy(), list(self._history), self.current_load
+
+    def rollback(self, saved):
+        x, history, load = saved
+        self.x.array[:] = x
+        self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
+        self._history, self.current_load = list(history), load
+        self.set_load(load)
 
     def ramp(self, targets, on_target=None, **options):
         """Solve at each load of `targets` with cut-backs: see `solver.loading.ramp`."""
@@ -247,12 +273,18 @@ class HyperelasticSolver:
         return self.comm.allreduce(fem.assemble_scalar(self.energy_form), op=MPI.SUM)
 
     def min_jacobian(self):
-        """Smallest det F over the quadrature points of the forms (where ln J is evaluated)."""
+        """Smallest det F over the quadrature points of the forms (where ln J is evaluated),
+        among those where `inversion_mask` > 0 if one is set."""
         if not hasattr(self, "_J_expr"):
             msh = self.domain.mesh
-            self._J_expr = fem.Expression(ufl.det(self.F), C.quadrature_points(self.quadrature_degree))
+            points = C.quadrature_points(self.quadrature_degree)
+            self._J_expr = fem.Expression(ufl.det(self.F), points)
+            self._mask_expr = (None if self.inversion_mask is None
+                               else fem.Expression(self.inversion_mask, points))
             self._cells = np.arange(msh.topology.index_map(2).size_local, dtype=np.int32)
         vals = C.expression_eval(self._J_expr, self.domain.mesh, self._cells)
+        if self._mask_expr is not None:
+            vals = vals[C.expression_eval(self._mask_expr, self.domain.mesh, self._cells) > 0.0]
         local = float(vals.min()) if vals.size else np.inf
         return self.comm.allreduce(local, op=MPI.MIN)
 

@@ -5,12 +5,15 @@ A *stepper* has `current_load`, `solve(t)` (returns its effort, e.g. Newton iter
 `SolveError` after restoring its last converged state) and `last_iterations`.
 """
 
+import logging
 import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from .errors import SolveError
+
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -43,9 +46,14 @@ def ramp(stepper, targets, on_target=None, max_cutbacks=8, max_step=None, min_st
                     effort += stepper.solve(stepper.current_load + np.sign(remaining) * size)
                     break
                 except SolveError as err:
+                    if attempt == 0:
+                        first = err.reason
+                    log.debug("step to %.6g failed (%s)", stepper.current_load + np.sign(remaining) * size,
+                              err.reason)
                     if attempt == max_cutbacks or size * 0.5 < min_step:
+                        also = "" if first == err.reason else f"; the first attempt failed with: {first}"
                         raise SolveError(f"{err.reason}; gave up after {cut} cut-backs "
-                                         f"(step {size:.3g})", stepper.current_load) from None
+                                         f"(step {size:.3g}){also}", stepper.current_load) from None
                     size *= 0.5
                     cut += 1
             step = size * (2.0 if stepper.last_iterations <= easy else 1.0)

@@ -10,11 +10,25 @@ field all take W (or W_mix) from here. Units: μ, κ in MPa, W in MPa = mJ/mm³.
 A new law is a subclass of `Material` with its own `psi_iso(I1)`.
 """
 
+import math
 from dataclasses import dataclass
 
 import ufl
 
 from .errors import InputError
+
+
+def log_extended(J, floor=None):
+    """ln J, or with a `floor` J₀ > 0: ln J for J > J₀ and its second-order Taylor extension
+    from J₀ below, which stays finite (and keeps growing as −ln does) for J ≤ 0. The phase
+    field uses it so that fully broken cells, which carry no stress, may distort past J = 0
+    without making the residual undefined; intact cells are still kept at J > 0 by the
+    solver's inversion check."""
+    if floor is None:
+        return ufl.ln(J)
+    d = J - floor
+    return ufl.conditional(ufl.gt(J, floor), ufl.ln(ufl.max_value(J, floor)),
+                           math.log(floor) + d / floor - d ** 2 / (2.0 * floor ** 2))
 
 
 @dataclass(frozen=True)
@@ -57,17 +71,42 @@ class Material:
         I1 = ufl.tr(F.T * F) + (1.0 if plane_strain else 0.0)
         return I1, ufl.det(F)
 
-    def energy(self, F, p=None, plane_strain=True, degradation=(1.0, 1.0)):
-        """W(F) (p None) or the mixed density W_mix(F, p), MPa, as
-        g_iso·𝒲(I1) + g_vol·κg(J) with κg(J) = −μ ln J + (κ/2)(J − 1)² (mixed: −μ ln J +
-        p(J − 1) − p²/(2κ)); `degradation` = (g_iso, g_vol), e.g. (z² + η, z² + η_κ)."""
+    def energy(self, F, p=None, plane_strain=True, degradation=(1.0, 1.0), tension_only=False,
+               ln_floor=None):
+        """g_iso·𝒲(I1) + g_vol·κg(J), MPa, with κg(J) = −μ ln J + (κ/2)(J − 1)²;
+        `degradation` = (g_iso, g_vol), e.g. (z² + η, z² + η_κ).
+
+        With a pressure p the mixed density g_iso·𝒲 − g_vol·μ ln J + p(J − 1) − p²/(2 g_vol κ)
+        is returned, whose stationary point p = g_vol·κ(J − 1) gives the same energy: p is the
+        *degraded* pressure. (Degrading p(J − 1) − p²/(2κ) as a whole instead is the same
+        continuum energy but a bad discretisation: the continuous P1 pressure of a damaged cell
+        is set by its intact neighbours, and at fixed p > μ the cell minimises
+        −μ ln J + p(J − 1) at J = μ/p < 1, i.e. it collapses and inverts under tension.)
+
+        `tension_only`: the bulk term (κ/2)(J − 1)² is degraded only where J > 1 (p > 0), so
+        that broken material keeps its bulk stiffness in compression and cannot collapse.
+        `ln_floor`: see `log_extended`."""
         I1, J = self.invariants(F, plane_strain)
         g_iso, g_vol = degradation
+        g_k = g_vol
+        if tension_only:
+            g_k = ufl.conditional(ufl.gt(J if p is None else p, 1.0 if p is None else 0.0), g_vol, 1.0)
         if p is None:
-            vol = -self.mu * ufl.ln(J) + 0.5 * self.kappa * (J - 1.0) ** 2
+            bulk = g_k * 0.5 * self.kappa * (J - 1.0) ** 2
         else:
-            vol = -self.mu * ufl.ln(J) + p * (J - 1.0) - p ** 2 / (2.0 * self.kappa)
-        return g_iso * self.psi_iso(I1) + g_vol * vol
+            bulk = p * (J - 1.0) - p ** 2 / (2.0 * g_k * self.kappa)
+        return g_iso * (self.psi_iso(I1) - self.mu * log_extended(J, ln_floor)) + bulk
+
+    def degradable_energy(self, F, p=None, plane_strain=True, tension_only=False, ln_floor=None):
+        """The part of W (MPa) that the phase field degrades, ∂/∂(z²) of the degraded energy:
+        𝒲(I1) − μ ln J + (κ/2)(J − 1)², the bulk term only where J > 1 if `tension_only`.
+        With the (undegraded) mixed pressure p = κ(J − 1) the bulk term is p²/(2κ): the
+        smooth pressure field rather than the noisy J − 1 of a nearly incompressible u."""
+        I1, J = self.invariants(F, plane_strain)
+        bulk = 0.5 * self.kappa * (J - 1.0) ** 2 if p is None else p ** 2 / (2.0 * self.kappa)
+        if tension_only:
+            bulk = ufl.conditional(ufl.gt(J - 1.0 if p is None else p, 0.0), bulk, 0.0)
+        return self.psi_iso(I1) - self.mu * log_extended(J, ln_floor) + bulk
 
     def describe(self):
         return {"law": self.law, "mu": self.mu, "nu": self.nu, "kappa": self.kappa}

@@ -37,11 +37,12 @@ PHASEFIELD_DEFAULTS = {
     "material": dict(cfgmod.JCURVE_DEFAULTS["material"]),
     "formulation": "mixed",
     "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "sigma_cs": None, "eps": 0.02,
-                 "h_over_eps": 0.2, "eta": 1e-5, "eta_kappa": None, "irreversibility": "strict"},
+                 "h_over_eps": 0.2, "eta": 1e-2, "eta_kappa": None, "irreversibility": "strict",
+                 "volumetric": "all"},
     "stretches": {"stop": 1.2, "num": 40, "values": None},
     "stop": {"arm_growth": None},
     "solver": {"tol_z": 1e-4, "max_passes": 200, "acceleration": "anderson", "max_cutbacks": 8,
-               "switch": "implicit"},
+               "switch": "lagged", "max_newton": 50},
     "output": {"fields": True, "picture": True},
 }
 COLUMNS = ["stretch", "force", "elastic_energy", "dissipated_energy", "extent_x", "extent_y",
@@ -54,6 +55,9 @@ def resolve_phasefield(given):
     fr = cfg["fracture"]
     for key in ("Gc", "eps", "h_over_eps", "eta"):
         cfgmod.check_number(cfg, f"fracture.{key}", positive=True)
+    cfgmod.check_number(cfg, "solver.tol_z", positive=True)
+    for key in ("max_passes", "max_newton", "max_cutbacks"):
+        cfgmod.check_number(cfg, f"solver.{key}", positive=True, integer=True)
     if fr["h_over_eps"] > 0.34:
         raise InputError("fracture.h_over_eps", fr["h_over_eps"], "the element size on the crack paths "
                          "must resolve ε: h/ε <= 1/3 (1/5 recommended)")
@@ -75,7 +79,7 @@ def resolve_phasefield(given):
     check_options(acceleration=cfg["solver"]["acceleration"], switch=cfg["solver"]["switch"],
                   prefix="solver.")
     check_options(irreversibility=fr["irreversibility"], eta=fr["eta"], eta_kappa=fr["eta_kappa"],
-                  prefix="fracture.")
+                  volumetric=fr["volumetric"], prefix="fracture.")
     return cfg
 
 
@@ -142,13 +146,14 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
                                                                 sigma_cs=fr["sigma_cs"]),
                                       fr["Gc"], fr["eps"], h)
         plates = [n for n in ("top", "bottom") if n in domain.names]
+        origin = (0.0, geom.yc)
         pf = PhaseFieldSolver(domain, mat, nuc, layer_conditions(geom), z_intact=plates,
                               formulation=cfg["formulation"], eta=fr["eta"], eta_kappa=fr["eta_kappa"],
                               irreversibility=fr["irreversibility"], tol_z=sc["tol_z"],
                               max_passes=sc["max_passes"], acceleration=sc["acceleration"],
-                              switch=sc["switch"])
-        origin = (0.0, geom.yc)
-        rows, status, why = [], "ok", "reached the last stretch"
+                              switch=sc["switch"], volumetric=fr["volumetric"], origin=origin,
+                              max_iterations=sc["max_newton"])
+        rows, status, why, failed_step = [], "ok", "reached the last stretch", None
         if resumed is not None:
             rows, load, arrays = resumed
             pf.restore(load, **arrays)
@@ -160,11 +165,9 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
             pass
 
         def record(t, st):
-            ex, ey = pf.broken_extent(origin)
-            gh = max(0.0, ex - geom.a) if ex > 0 else 0.0
-            gv = max(0.0, ey - geom.a) if ey > 0 else 0.0
+            ex, ey = pf.broken_extent()
+            gh, gv, lead = arm_growth(geom, ex, ey)
             e = pf.energies()
-            lead = "none" if max(gh, gv) == 0 else ("H" if gh > gv else "V" if gv > gh else "both")
             row = {"stretch": 1.0 + t, "force": force_factor(geom) * pf.elastic.reaction("top", 1),
                    "elastic_energy": e["elastic"], "dissipated_energy": e["dissipated"],
                    "extent_x": ex, "extent_y": ey, "growth_H": gh, "growth_V": gv, "leading_arm": lead,
@@ -188,6 +191,13 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
             why = f"an arm grew by {stop_growth:g} mm"
         except SolveError as err:
             status, why = "failed", err.reason
+            if pf.failed_extent is not None:
+                gh, gv, lead = arm_growth(geom, *pf.failed_extent)
+                failed_step = {"stretch": 1.0 + pf.current_load, "growth_H": gh, "growth_V": gv,
+                               "running_arm": lead}
+                if lead != "none":
+                    why += (f"; in the (unconverged) passes of the failed step the {lead} arm ran by "
+                            f"{max(gh, gv):.3g} mm")
         if cfg["output"]["fields"]:
             u = pf.elastic.displacement()
             u.name = "u"
@@ -199,6 +209,7 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
                    "last_stretch": rows[-1]["stretch"] if rows else 1.0,
                    "first_growth": next(({"stretch": r["stretch"], "arm": r["leading_arm"]}
                                          for r in rows if r["leading_arm"] != "none"), None),
+                   "failed_step": failed_step,
                    "parameters": cfg, "material": mat.describe(), "nucleation": nuc.describe(),
                    "h_paths": h, "mesh": domain.statistics(), "stats": pf.stats,
                    "timings": pf.timings, "irreversibility": fr["irreversibility"],
@@ -211,6 +222,15 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
             shutil.copy(mesh_path, work / "mesh.msh")
     ckpt.remove()
     return sidecar
+
+
+def arm_growth(geom, extent_x, extent_y):
+    """(growth of the H arm, growth of the V arm, leading arm "H" | "V" | "both" | "none"), mm:
+    how far the broken zone reaches beyond the pre-crack tips (arm length a)."""
+    gh = max(0.0, extent_x - geom.a) if extent_x > 0 else 0.0
+    gv = max(0.0, extent_y - geom.a) if extent_y > 0 else 0.0
+    lead = "none" if max(gh, gv) == 0 else ("H" if gh > gv else "V" if gv > gh else "both")
+    return gh, gv, lead
 
 
 def picture(pf, path, stretch):

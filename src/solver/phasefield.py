@@ -35,14 +35,15 @@ from .nucleation import nominal_stresses, principal_stretches_plane_strain
 IRREVERSIBILITY = ("strict", "threshold")
 ACCELERATIONS = ("anderson", "none")
 SWITCHES = ("implicit", "lagged")
+VOLUMETRIC = ("all", "tension")
 
 
 def check_options(irreversibility="strict", acceleration="anderson", switch="implicit",
-                  eta=1e-5, eta_kappa=None, prefix=""):
+                  eta=1e-5, eta_kappa=None, volumetric="all", prefix=""):
     """Raise InputError (key with `prefix`) for a bad phase-field solver option."""
     for key, value, allowed in (("irreversibility", irreversibility, IRREVERSIBILITY),
                                 ("acceleration", acceleration, ACCELERATIONS),
-                                ("switch", switch, SWITCHES)):
+                                ("switch", switch, SWITCHES), ("volumetric", volumetric, VOLUMETRIC)):
         if value not in allowed:
             raise InputError(prefix + key, value, f"one of {', '.join(allowed)}")
     for key, value in (("eta", eta), ("eta_kappa", eta if eta_kappa is None else eta_kappa)):
@@ -56,14 +57,19 @@ class PhaseFieldSolver:
     """Staggered u–z solver; `solve(t)` is one load step (a `loading` stepper)."""
 
     def __init__(self, domain, material, nucleation, dirichlet=(), z_intact=(),
-                 formulation="mixed", eta=1e-5, eta_kappa=None, irreversibility="strict",
+                 formulation="mixed", eta=1e-2, eta_kappa=None, irreversibility="strict",
                  tol_z=1e-4, max_passes=200, max_growth=None, acceleration="anderson",
-                 anderson_depth=5, switch="implicit", max_switch_rounds=3, **elastic_options):
-        check_options(irreversibility, acceleration, switch, eta, eta_kappa)
+                 anderson_depth=5, switch="implicit", max_switch_rounds=3, volumetric="all",
+                 origin=(0.0, 0.0), max_z_halvings=6, ln_floor=1e-2, **elastic_options):
+        check_options(irreversibility, acceleration, switch, eta, eta_kappa, volumetric)
+        tension_only = volumetric == "tension"
         eta_kappa = eta if eta_kappa is None else eta_kappa
         self.domain, self.material, self.nuc = domain, material, nucleation
         self.irreversibility, self.tol_z, self.max_passes = irreversibility, tol_z, max_passes
         self.max_growth = max_growth
+        self.max_z_halvings = int(max_z_halvings)
+        self.origin = tuple(origin)       # crossing point of the arms, for the broken extents
+        self.failed_extent = None         # largest broken extents seen in failed steps since the last success
         self.acceleration, self.anderson_depth = acceleration, int(anderson_depth)
         self.switch_mode, self.max_switch_rounds = switch, int(max_switch_rounds)
         msh = domain.mesh
@@ -75,15 +81,28 @@ class PhaseFieldSolver:
         z = self.z
         self.elastic = HyperelasticSolver(domain, material, formulation, dirichlet,
                                           degradation=(z ** 2 + eta, z ** 2 + eta_kappa),
+                                          tension_only=tension_only, ln_floor=ln_floor,
+                                          inversion_mask=z - BROKEN,
                                           petsc_prefix="pf_u_", **elastic_options)
         el = self.elastic
         dx = el.dx
 
         # z-problem: residual of the z-equation tested with y, its Jacobian by UFL
         F = el.F
-        W = material.energy(F, el.p)                           # undegraded
+        # the mixed pressure is the degraded one (materials.energy); the z-equation needs the
+        # undegraded κ(J − 1) of the current u, i.e. at the z of the last u solve (z_u), held
+        # fixed in the z solve as J − 1 would be
+        self.z_u = fem.Function(self.Vz)
+        self.z_u.x.array[:] = 1.0
+        p = None
+        if formulation == "mixed":
+            g_k = self.z_u ** 2 + eta_kappa
+            if tension_only:
+                g_k = ufl.conditional(ufl.gt(el.p, 0.0), g_k, 1.0)
+            p = el.p / g_k
+        W = material.degradable_energy(F, p, tension_only=tension_only, ln_floor=ln_floor)
         l1, l2 = principal_stretches_plane_strain(F)
-        s = nominal_stresses(material, (l1, l2, 1.0), el.p)
+        s = nominal_stresses(material, (l1, l2, 1.0), p)
         nuc = nucleation
         y, dz = ufl.TestFunction(self.Vz), ufl.TrialFunction(self.Vz)
         # The compression switch (1 − sgn I₁) of c_e is discontinuous in u; near a crack tip,
@@ -122,7 +141,7 @@ class PhaseFieldSolver:
         self.n_owned = self.Vz.dofmap.index_map.size_local
         self.current_load = 0.0
         self.last_iterations = 0
-        self.stats = {"passes": 0, "u_newton": 0, "z_newton": 0}
+        self.stats = {"passes": 0, "u_newton": 0, "z_newton": 0, "z_halvings": 0}
         self.timings = {"u": 0.0, "z": 0.0}
 
     # ---------------------------------------------------------------- z callbacks
@@ -161,14 +180,39 @@ class PhaseFieldSolver:
         self.switch.interpolate(self._switch_expr)
         return self.comm.allreduce(int(np.count_nonzero(old != self.switch.x.array)), op=MPI.SUM)
 
+    def _solve_u(self, t, accel=None):
+        """u at the current z. When a crack runs, one z update can open it further than Newton
+        can follow from the last u; then the z update since the last converged u is halved (a
+        convex combination, so within the bounds) and u retried, up to `max_z_halvings` times.
+        This only damps the fixed-point iteration; its fixed point is unchanged."""
+        t0 = time.perf_counter()
+        n = self.n_owned
+        try:
+            for attempt in range(self.max_z_halvings + 1):
+                try:
+                    its = self.elastic.solve(t)
+                    self.z_u.x.array[:] = self.z.x.array
+                    return its
+                except SolveError:
+                    step = self.comm.allreduce(float(np.abs(self.z.x.array[:n] - self.z_u.x.array[:n])
+                                                     .max(initial=0.0)), op=MPI.MAX)
+                    if attempt == self.max_z_halvings or step == 0.0:
+                        raise
+                    self.z.x.array[:] = 0.5 * (self.z.x.array + self.z_u.x.array)
+                    self.z.x.scatter_forward()
+                    self.stats["z_halvings"] += 1
+                    log.debug("λ−1 = %.6g: u failed after a z update of %.3g; halved", t, step)
+                    if accel is not None:
+                        accel.reset()
+        finally:
+            self.timings["u"] += time.perf_counter() - t0
+
     def _passes(self, t):
         """Staggered passes at load t until max|Δz| < tol_z; returns their number."""
         accel = Anderson(self.anderson_depth, self.comm) if self.acceleration == "anderson" else None
         n = self.n_owned
         for k in range(1, self.max_passes + 1):
-            t0 = time.perf_counter()
-            self.stats["u_newton"] += self.elastic.solve(t)
-            self.timings["u"] += time.perf_counter() - t0
+            self.stats["u_newton"] += self._solve_u(t, accel)
             z_old = self.z.x.array.copy()
             self._solve_z()
             change = self.comm.allreduce(float(np.abs(self.z.x.array[:n] - z_old[:n]).max(initial=0.0)),
@@ -177,6 +221,7 @@ class PhaseFieldSolver:
                 i = int(np.argmax(np.abs(self.z.x.array[:n] - z_old[:n]))) if n else 0
                 log.debug("λ−1 = %.6g pass %d: max|Δz| = %.3g at (%.4f, %.4f), min z = %.4f",
                           t, k, change, *self.coords[i], self.z.x.array.min())
+            self._attempt_extent = tuple(map(max, self._attempt_extent, self.broken_extent()))
             if change < self.tol_z:
                 return k
             if accel is not None:   # extrapolate the fixed point z = G(z), kept in bounds
@@ -190,7 +235,9 @@ class PhaseFieldSolver:
         """One load step at t; returns the number of staggered passes. On failure u and z are
         restored and SolveError is raised."""
         z_start = self.z.x.array.copy()
+        u_start = self.elastic.save()
         broken_before = self.broken_extent()
+        self._attempt_extent = broken_before
         self._upper_bound()
         k = 0
         try:
@@ -211,12 +258,16 @@ class PhaseFieldSolver:
                     raise SolveError(f"broken zone grew {grown:.3g} mm in one step "
                                      f"(max_growth {self.max_growth:g} mm)", self.current_load)
         except SolveError:
+            self.failed_extent = tuple(map(max, self.failed_extent or (0.0, 0.0), self._attempt_extent))
             self.z.x.array[:] = z_start
             self.z.x.scatter_forward()
-            self.elastic.set_load(self.current_load)
+            self.z_u.x.array[:] = z_start
+            self.elastic.rollback(u_start)   # u, its predictor history and the load
             raise
         self.elastic.solve(t)    # equilibrium at the final z (one or two Newton iterations)
+        self.z_u.x.array[:] = self.z.x.array
         self.z_step = self.z.x.array.copy()
+        self.failed_extent = None
         self.current_load = t
         self.last_iterations = k
         self.stats["passes"] += k
@@ -234,14 +285,11 @@ class PhaseFieldSolver:
 
     def restore(self, load, w, z, z_step, r0):
         el = self.elastic
-        el.x.array[:] = w
-        el.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
-        el.set_load(load)
-        el.current_load = load
-        el._history = [(load, el.x.array.copy())]
+        el.rollback((w, [(load, w.copy())], load))
         el._r0 = None if np.isnan(r0) else float(r0)
         self.z.x.array[:] = z
         self.z.x.scatter_forward()
+        self.z_u.x.array[:] = self.z.x.array
         self.z_step = z_step.copy()
         self.current_load = load
 
@@ -251,9 +299,10 @@ class PhaseFieldSolver:
         return {k: self.comm.allreduce(fem.assemble_scalar(f), op=MPI.SUM)
                 for k, f in self.energy_forms.items()}
 
-    def broken_extent(self, origin=(0.0, 0.0)):
-        """(extent along x, extent along y) of the broken zone z < 0.05 from `origin`, mm
-        (0 when nothing is broken)."""
+    def broken_extent(self, origin=None):
+        """(extent along x, extent along y) of the broken zone z < 0.05 from `origin` (default:
+        the solver's), mm (0 when nothing is broken)."""
+        origin = self.origin if origin is None else origin
         zb = self.z.x.array[: self.n_owned] < BROKEN
         d = np.abs(self.coords[: self.n_owned][zb] - np.asarray(origin)[None, :])
         ex = float(d[:, 0].max()) if d.size else 0.0
@@ -277,6 +326,9 @@ class Anderson:
 
     def __init__(self, depth, comm):
         self.m, self.comm = depth, comm
+        self.reset()
+
+    def reset(self):
         self.dF, self.dG, self.last = [], [], None
 
     def _dot(self, a, b):
