@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -20,7 +21,8 @@ SHORT = {"geometry": {"crack": "cross", "a": 0.1, "D": 4.0, "H": 1.0},
     ({"fracture": {"eta": 0.0}}, "fracture.eta"),
     ({"fracture": {"h_over_eps": 0.5}}, "fracture.h_over_eps"),   # h does not resolve ε
     ({"fracture": {"toughness": 1}}, "fracture.toughness"),
-    ({"geometry": {"crack": "none"}}, "geometry.crack"),
+    ({"geometry": {"crack": "none"}}, "geometry.refine"),      # no pre-crack: say where to refine
+    ({"geometry": {"crack": "none", "refine": [[0, 0, 1]]}}, "geometry.refine"),
     ({"fracture": {"volumetric": "compression"}}, "fracture.volumetric"),
     ({"solver": {"max_newton": 2.5}}, "solver.max_newton"),
     ({"solver": {"tol_z": -1e-4}}, "solver.tol_z"),
@@ -114,3 +116,21 @@ def test_two_ranks_give_the_same_phase_field(tmp_path):
     assert a.min_z.iloc[-1] < 0.9
     for col in ("force", "dissipated_energy", "min_z"):
         assert b[col].values == pytest.approx(a[col].values, rel=1e-6)
+
+
+def test_poker_chip_without_precrack_nucleates_at_the_centre(tmp_path):
+    """No pre-crack (poker chip, ν = 0.4995, D/H = 10): the hydrostatic tension peaks at the
+    centre, and that is where z first falls below 0.5 (within 2h), at λ ≈ 1.016; before, z
+    stays above 0.9 everywhere (the plate corners damage only slightly)."""
+    case = {"geometry": {"crack": "none", "D": 10.0, "H": 1.0, "refine": [[0.0, 0.0, 0.5, 0.0]]},
+            "material": {"nu": 0.4995},
+            "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "eps": 0.02, "h_over_eps": 0.33},
+            "stretches": {"values": [1.01, 1.014, 1.016, 1.018]},
+            "output": {"fields": False, "picture": False}}
+    side = run_phasefield(case, tmp_path / "pc", progress=None)
+    assert side["status"] == "ok", side["stopped"]
+    df = pd.read_csv(tmp_path / "pc" / "history.csv")
+    first = df[df.min_z < 0.5].iloc[0]
+    assert first.stretch == pytest.approx(1.016)
+    assert np.hypot(first.min_z_x, first.min_z_y) < 2 * side["h_paths"]
+    assert (df[df.stretch < first.stretch].min_z > 0.9).all()

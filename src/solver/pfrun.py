@@ -1,10 +1,12 @@
-"""One phase-field case of the confined layer end to end: graded mesh along both growth paths,
-staggered solve over λ, history table, sidecar, fields and pictures, written atomically.
+"""One phase-field case of the confined layer end to end: graded mesh along both growth paths
+of a pre-crack (or, without pre-crack, the poker-chip set-up, along the `geometry.refine`
+segments where cracks may nucleate), staggered solve over λ, history table, sidecar, fields and
+pictures, written atomically.
 
 Output directory:
   history.csv      per λ: force (N/mm), elastic and dissipated energy (N), broken-zone extents
                    along x and y from the crossing point and arm growth (mm), leading arm,
-                   staggered passes, step, wall time
+                   min z and where it is (mm), staggered passes, step, wall time
   phasefield.json  resolved parameters, nucleation constants (δ^ε, β₁, β₂, W_ts, W_hs), actual
                    element size on the paths, versions, status, why the run stopped
   fields.xdmf      z and u at the last λ (output.fields)
@@ -33,7 +35,7 @@ from .phasefield import PhaseFieldSolver, check_options
 from .provenance import versions
 
 PHASEFIELD_DEFAULTS = {
-    "geometry": dict(cfgmod.JCURVE_DEFAULTS["geometry"], path_length=None),
+    "geometry": dict(cfgmod.JCURVE_DEFAULTS["geometry"], path_length=None, refine=None),
     "material": dict(cfgmod.JCURVE_DEFAULTS["material"]),
     "formulation": "mixed",
     "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "sigma_cs": None, "eps": 0.02,
@@ -46,7 +48,7 @@ PHASEFIELD_DEFAULTS = {
     "output": {"fields": True, "picture": True},
 }
 COLUMNS = ["stretch", "force", "elastic_energy", "dissipated_energy", "extent_x", "extent_y",
-           "growth_H", "growth_V", "leading_arm", "min_z", "passes", "cutbacks", "wall_time"]
+           "growth_H", "growth_V", "leading_arm", "min_z", "min_z_x", "min_z_y", "passes", "cutbacks", "wall_time"]
 
 
 def resolve_phasefield(given):
@@ -66,14 +68,20 @@ def resolve_phasefield(given):
     except InputError as err:
         raise InputError(f"fracture.{err.key}", err.value, err.allowed) from None
     g = cfg["geometry"]
-    if g["crack"] == "none":
-        raise InputError("geometry.crack", "none", "the layer phase-field runs need a pre-crack")
-    if not fr["eps"] < g["a"]:
+    for seg in g["refine"] or ():
+        if not (isinstance(seg, (list, tuple)) and len(seg) == 4
+                and all(isinstance(v, (int, float)) for v in seg)):
+            raise InputError("geometry.refine", seg, "segments [x0, y0, x1, y1] in mm")
+    if g["crack"] == "none" and not g["refine"]:
+        raise InputError("geometry.refine", None, "a layer without pre-crack needs the segments "
+                         "where cracks may nucleate, [[x0, y0, x1, y1], ...] in mm, refined to h")
+    if g["crack"] != "none" and not fr["eps"] < g["a"]:
         raise InputError("fracture.eps", fr["eps"], f"ε must be below the arm length a = {g['a']:g} mm "
                          "so that the pre-crack grows by Griffith")
     jc = {k: v for k, v in cfg.items() if k in ("geometry", "material", "formulation", "stretches")}
     jc = copy.deepcopy(jc)
     jc["geometry"].pop("path_length")
+    jc["geometry"].pop("refine")
     jc["geometry"]["h_tip"] = fr["h_over_eps"] * fr["eps"]
     cfgmod.resolve_jcurve(jc, check_j=False)     # geometry, material and λ checks
     check_options(acceleration=cfg["solver"]["acceleration"], switch=cfg["solver"]["switch"],
@@ -91,6 +99,7 @@ def layer_geometry(cfg):
     fr = cfg["fracture"]
     h = fr["h_over_eps"] * fr["eps"]
     L = g.pop("path_length") or 2.0 * g["a"]
+    extra = g.pop("refine") or ()
     base = LayerGeometry(**{**g, "h_tip": h})
     paths = []
     for tip in base.tips():
@@ -100,6 +109,7 @@ def layer_geometry(cfg):
         x1 = min(max(x + L * tx, 0.0), xmax)
         y1 = min(max(y + L * ty, ymin + h), ymax - h)
         paths.append((x, y, x1, y1, h))
+    paths += [(*map(float, seg), h) for seg in extra]
     return LayerGeometry(**{**g, "h_tip": h, "refine_paths": tuple(paths)})
 
 
@@ -171,7 +181,8 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
             row = {"stretch": 1.0 + t, "force": force_factor(geom) * pf.elastic.reaction("top", 1),
                    "elastic_energy": e["elastic"], "dissipated_energy": e["dissipated"],
                    "extent_x": ex, "extent_y": ey, "growth_H": gh, "growth_V": gv, "leading_arm": lead,
-                   "min_z": pf.min_z(), "passes": st.newton_iterations, "cutbacks": st.cutbacks,
+                   "min_z": pf.min_z(), **dict(zip(("min_z_x", "min_z_y"), pf.min_z_point())),
+                   "passes": st.newton_iterations, "cutbacks": st.cutbacks,
                    "wall_time": st.wall_time}
             rows.append(row)
             if progress and comm.rank == 0:
@@ -226,9 +237,11 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
 
 def arm_growth(geom, extent_x, extent_y):
     """(growth of the H arm, growth of the V arm, leading arm "H" | "V" | "both" | "none"), mm:
-    how far the broken zone reaches beyond the pre-crack tips (arm length a)."""
-    gh = max(0.0, extent_x - geom.a) if extent_x > 0 else 0.0
-    gv = max(0.0, extent_y - geom.a) if extent_y > 0 else 0.0
+    how far the broken zone reaches beyond the pre-crack tips (arm length a; 0 without
+    pre-crack, where it is the extent of a nucleated crack)."""
+    a = 0.0 if geom.crack == "none" else geom.a
+    gh = max(0.0, extent_x - a) if extent_x > 0 else 0.0
+    gv = max(0.0, extent_y - a) if extent_y > 0 else 0.0
     lead = "none" if max(gh, gv) == 0 else ("H" if gh > gv else "V" if gv > gh else "both")
     return gh, gv, lead
 

@@ -312,6 +312,13 @@ class PhaseFieldSolver:
     def min_z(self):
         return self.comm.allreduce(float(self.z.x.array[: self.n_owned].min()), op=MPI.MIN)
 
+    def min_z_point(self):
+        """(x, y) in mm where z is smallest (where a crack nucleates)."""
+        zo = self.z.x.array[: self.n_owned]
+        i = int(np.argmin(zo)) if len(zo) else 0
+        local = (float(zo[i]), *map(float, self.coords[i])) if len(zo) else (np.inf, 0.0, 0.0)
+        return min(self.comm.allgather(local))[1:]
+
     def destroy(self):
         for obj in (self.snes, self.A, self.b, self.z_iter, self.lb, self.ub):
             obj.destroy()
