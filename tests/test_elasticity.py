@@ -26,6 +26,21 @@ def uniaxial_plane_strain_stress(mat, lam):
     return P(l1, lam)[1]
 
 
+def test_linear_law_uniaxial_plane_strain():
+    """Small-strain law: plane-strain uniaxial stress E/(1 − ν²)·ε, with the lateral strain
+    −ν/(1 − ν)·ε, to 1e-9 (mixed u–p at ν = 0.4995)."""
+    mat = make_material("linear", mu=0.05, nu=0.4995)
+    dom = rectangle_domain(L=2.0, H=1.0)
+    s = HyperelasticSolver(dom, mat, "mixed",
+                           [Dirichlet("left", 0), Dirichlet("bottom", 1), Dirichlet("top", 1, per_load=1.0)])
+    s.solve(0.01)
+    E, nu = mat.youngs_modulus, mat.nu
+    assert s.reaction("top", 1) == pytest.approx(2.0 * E / (1 - nu ** 2) * 0.01, rel=1e-9)
+    u = s.displacement().x.array.reshape(-1, 2)
+    assert u[:, 0].min() == pytest.approx(-2.0 * nu / (1 - nu) * 0.01, rel=1e-9)
+    s.destroy()
+
+
 @pytest.mark.parametrize("formulation", ["mixed", "p1", "p2"])
 @pytest.mark.parametrize("mat", [NeoHookean(mu=1.0, nu=0.4995), PowerLawI1(mu=0.5, nu=0.3, alpha=4.0)],
                          ids=["nh-0.4995", "powerlaw-a4"])

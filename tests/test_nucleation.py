@@ -4,7 +4,7 @@
 import pytest
 
 from solver.errors import InputError
-from solver.materials import NeoHookean, PowerLawI1
+from solver.materials import LinearElastic, NeoHookean, PowerLawI1
 from solver.nucleation import (DruckerPragerNucleation, Strength, energy_principal,
                                hydrostatic_state, nominal_stresses, uniaxial_state)
 
@@ -66,3 +66,17 @@ def test_sigma_cs_input_and_small_strain_limit():
 def test_bad_strengths(kwargs, key):
     with pytest.raises(InputError, match=key):
         Strength.from_values(**kwargs)
+
+
+def test_linear_elastic_strength_energies_are_the_textbook_ones():
+    """Small-strain law: W_ts = σ_ts²/(2E), W_hs = σ_hs²/(2K) with K = λ + 2μ/3 (1e-10
+    relative), and the exact strength points hold as for the hyperelastic laws."""
+    mat = LinearElastic(mu=0.15142 / (2 * 1.4995), nu=0.4995)      # Kamarei et al. silicone
+    st = Strength.from_values(0.24, sigma_cs=0.3086)
+    model = DruckerPragerNucleation(mat, st, Gc=0.075, eps=0.02, h=0.004)
+    K = mat.kappa + 2.0 * mat.mu / 3.0
+    assert model.W_ts == pytest.approx(st.sigma_ts ** 2 / (2 * mat.youngs_modulus), rel=1e-10)
+    assert model.W_hs == pytest.approx(st.sigma_hs ** 2 / (2 * K), rel=1e-10)
+    for state_of, sigma in ((uniaxial_state, st.sigma_ts), (hydrostatic_state, st.sigma_hs)):
+        assert abs(driving_at(model, state_of(mat, sigma))) < 1e-9 * model.constant
+        assert driving_at(model, state_of(mat, 1.05 * sigma)) > 0

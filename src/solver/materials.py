@@ -108,6 +108,28 @@ class Material:
             bulk = ufl.conditional(ufl.gt(J - 1.0 if p is None else p, 0.0), bulk, 0.0)
         return self.psi_iso(I1) - self.mu * log_extended(J, ln_floor) + bulk
 
+    # principal-value forms used by the strength surface (floats or UFL)
+    def principal_stretches(self, F):
+        """In-plane principal stretches (λ₁ ≥ λ₂) of a 2×2 F: closed-form eigenvalues of C."""
+        C = F.T * F
+        tr, d = C[0, 0] + C[1, 1], ufl.sqrt((C[0, 0] - C[1, 1]) ** 2 + 4.0 * C[0, 1] ** 2)
+        return ufl.sqrt(0.5 * (tr + d)), ufl.sqrt(ufl.max_value(0.5 * (tr - d), 0.0))
+
+    def principal_stresses(self, stretches, p=None):
+        """Principal nominal (Biot) stresses s_i = ∂W/∂λ_i, MPa; with the mixed pressure p,
+        κ(J − 1) is replaced by p."""
+        l1, l2, l3 = stretches
+        I1, J = l1 ** 2 + l2 ** 2 + l3 ** 2, l1 * l2 * l3
+        w1 = self.dpsi_iso(I1)
+        wJ = -self.mu / J + (self.kappa * (J - 1.0) if p is None else p)
+        return tuple(2.0 * w1 * li + wJ * J / li for li in (l1, l2, l3))
+
+    def principal_energy(self, stretches):
+        """W at principal stretches (floats), MPa."""
+        l1, l2, l3 = stretches
+        I1, J = l1 ** 2 + l2 ** 2 + l3 ** 2, l1 * l2 * l3
+        return self.psi_iso(I1) - self.mu * math.log(J) + 0.5 * self.kappa * (J - 1.0) ** 2
+
     def describe(self):
         return {"law": self.law, "mu": self.mu, "nu": self.nu, "kappa": self.kappa}
 
@@ -149,15 +171,73 @@ class PowerLawI1(Material):
         return {**super().describe(), "alpha": self.alpha}
 
 
-LAWS = {"neo-hookean": NeoHookean, "power-law-i1": PowerLawI1}
+@dataclass(frozen=True)
+class LinearElastic(Material):
+    """Small-strain isotropic linear elasticity, for the comparison with the linear analyses of
+    Kamarei, Kumar & Lopez-Pamies (2024): W = μ ε:ε + (λ/2)(tr ε)², ε = sym(F − I) (plane
+    strain: ε_zz = 0), κ = λ the first Lamé constant, the small-strain limit of the
+    hyperelastic laws. Degraded as g_iso·μ ε:ε + g_vol·(λ/2)(tr ε)² (mixed: p tr ε −
+    p²/(2 g_vol λ)); the strength surface uses the principal Cauchy stresses 2με_i + λ tr ε."""
+
+    law = "linear"
+
+    def energy(self, F, p=None, plane_strain=True, degradation=(1.0, 1.0), tension_only=False,
+               ln_floor=None):
+        eps = ufl.sym(F - ufl.Identity(2))
+        tr = ufl.tr(eps)
+        g_iso, g_vol = degradation
+        g_k = g_vol
+        if tension_only:
+            g_k = ufl.conditional(ufl.gt(tr if p is None else p, 0.0), g_vol, 1.0)
+        if p is None:
+            bulk = g_k * 0.5 * self.kappa * tr ** 2
+        else:
+            bulk = p * tr - p ** 2 / (2.0 * g_k * self.kappa)
+        return g_iso * self.mu * ufl.inner(eps, eps) + bulk
+
+    def degradable_energy(self, F, p=None, plane_strain=True, tension_only=False, ln_floor=None):
+        eps = ufl.sym(F - ufl.Identity(2))
+        tr = ufl.tr(eps)
+        bulk = 0.5 * self.kappa * tr ** 2 if p is None else p ** 2 / (2.0 * self.kappa)
+        if tension_only:
+            bulk = ufl.conditional(ufl.gt(tr if p is None else p, 0.0), bulk, 0.0)
+        return self.mu * ufl.inner(eps, eps) + bulk
+
+    def principal_stretches(self, F):
+        """1 + the in-plane principal strains of ε = sym(F − I)."""
+        e = ufl.sym(F - ufl.Identity(2))
+        tr, d = e[0, 0] + e[1, 1], ufl.sqrt((e[0, 0] - e[1, 1]) ** 2 + 4.0 * e[0, 1] ** 2 + 1e-30)
+        return 1.0 + 0.5 * (tr + d), 1.0 + 0.5 * (tr - d)
+
+    def principal_stresses(self, stretches, p=None):
+        e = tuple(li - 1.0 for li in stretches)
+        vol = self.kappa * (e[0] + e[1] + e[2]) if p is None else p
+        return tuple(2.0 * self.mu * ei + vol for ei in e)
+
+    def exact_uniaxial_state(self, s):
+        """1 + principal strains of uniaxial stress s: (s/E, −νs/E, −νs/E)."""
+        e = s / self.youngs_modulus
+        return (1.0 + e, 1.0 - self.nu * e, 1.0 - self.nu * e)
+
+    def exact_hydrostatic_state(self, s):
+        """1 + principal strains of hydrostatic stress s: s/(3K), K = λ + 2μ/3."""
+        e = s / (3.0 * self.kappa + 2.0 * self.mu)
+        return (1.0 + e,) * 3
+
+    def principal_energy(self, stretches):
+        e = tuple(li - 1.0 for li in stretches)
+        return self.mu * sum(ei ** 2 for ei in e) + 0.5 * self.kappa * sum(e) ** 2
+
+
+LAWS = {"neo-hookean": NeoHookean, "power-law-i1": PowerLawI1, "linear": LinearElastic}
 
 
 def make_material(law="neo-hookean", mu=1.0, nu=0.45, alpha=None):
     """Material from its law name and parameters (names as in config files)."""
     if law not in LAWS:
         raise InputError("material.law", law, f"must be one of {sorted(LAWS)}")
-    if law == "neo-hookean":
+    if law in ("neo-hookean", "linear"):
         if alpha not in (None, 1, 1.0):
             raise InputError("material.alpha", alpha, "only the power-law-i1 law takes alpha")
-        return NeoHookean(mu=mu, nu=nu)
+        return LAWS[law](mu=mu, nu=nu)
     return PowerLawI1(mu=mu, nu=nu, alpha=1.0 if alpha is None else alpha)

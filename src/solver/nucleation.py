@@ -51,21 +51,10 @@ class Strength:
 
 
 # ------------------------------------------------------------------ principal stretches, stresses
-def principal_stretches_plane_strain(F):
-    """Exact in-plane principal stretches of a 2×2 UFL F (closed-form eigenvalues of C)."""
-    C = F.T * F
-    tr, d = C[0, 0] + C[1, 1], ufl.sqrt((C[0, 0] - C[1, 1]) ** 2 + 4.0 * C[0, 1] ** 2)
-    return ufl.sqrt(0.5 * (tr + d)), ufl.sqrt(ufl.max_value(0.5 * (tr - d), 0.0))
-
-
 def nominal_stresses(material, stretches, p=None):
-    """Principal nominal stresses s_i = ∂W/∂λ_i (MPa) for W(I1, J); floats or UFL. With the
+    """Principal nominal stresses s_i = ∂W/∂λ_i (MPa) of `material`; floats or UFL. With the
     mixed pressure p, κ(J − 1) is replaced by p."""
-    l1, l2, l3 = stretches
-    I1, J = l1 ** 2 + l2 ** 2 + l3 ** 2, l1 * l2 * l3
-    w1 = material.dpsi_iso(I1)
-    wJ = -material.mu / J + (material.kappa * (J - 1.0) if p is None else p)
-    return tuple(2.0 * w1 * l + wJ * J / l for l in (l1, l2, l3))
+    return material.principal_stresses(stretches, p)
 
 
 def invariants(s):
@@ -75,9 +64,8 @@ def invariants(s):
 
 
 def energy_principal(material, stretches):
-    l1, l2, l3 = stretches
-    I1, J = l1 ** 2 + l2 ** 2 + l3 ** 2, l1 * l2 * l3
-    return material.psi_iso(I1) - material.mu * np.log(J) + 0.5 * material.kappa * (J - 1.0) ** 2
+    """W of `material` at principal stretches (floats), MPa."""
+    return material.principal_energy(stretches)
 
 
 def _root_increasing(f, x0):
@@ -85,13 +73,19 @@ def _root_increasing(f, x0):
     lo, hi = x0, x0
     while f(lo) > 0:
         lo *= 0.5
+        if lo < 1e-12:
+            raise ValueError("no root: f > 0 down to 1e-12")
     while f(hi) < 0:
         hi *= 2.0
+        if hi > 1e12:
+            raise ValueError("no root: f < 0 up to 1e12")
     return brentq(f, lo, hi, xtol=1e-15, rtol=1e-14)
 
 
 def uniaxial_state(material, s_target):
     """Stretches (λ, λ_t, λ_t) of uniaxial tension with nominal stress s_target (s2 = s3 = 0)."""
+    if hasattr(material, "exact_uniaxial_state"):
+        return material.exact_uniaxial_state(s_target)
     def lateral(l1):
         return _root_increasing(lambda lt: nominal_stresses(material, (l1, lt, lt))[1], 1.0)
 
@@ -103,6 +97,8 @@ def uniaxial_state(material, s_target):
 
 def hydrostatic_state(material, s_target):
     """Stretches (λ, λ, λ) of hydrostatic tension with nominal stress s_target."""
+    if hasattr(material, "exact_hydrostatic_state"):
+        return material.exact_hydrostatic_state(s_target)
     lam = _root_increasing(lambda l: nominal_stresses(material, (l, l, l))[0] - s_target, 1.0)
     return (lam, lam, lam)
 

@@ -30,7 +30,7 @@ from . import compat as C
 from . import assembly, loading
 from .elasticity import HyperelasticSolver
 from .errors import InputError, SolveError
-from .nucleation import nominal_stresses, principal_stretches_plane_strain
+from .nucleation import nominal_stresses
 
 IRREVERSIBILITY = ("strict", "threshold")
 ACCELERATIONS = ("anderson", "none")
@@ -101,7 +101,7 @@ class PhaseFieldSolver:
                 g_k = ufl.conditional(ufl.gt(el.p, 0.0), g_k, 1.0)
             p = el.p / g_k
         W = material.degradable_energy(F, p, tension_only=tension_only, ln_floor=ln_floor)
-        l1, l2 = principal_stretches_plane_strain(F)
+        l1, l2 = material.principal_stretches(F)
         s = nominal_stresses(material, (l1, l2, 1.0), p)
         nuc = nucleation
         y, dz = ufl.TestFunction(self.Vz), ufl.TrialFunction(self.Vz)
