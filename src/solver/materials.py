@@ -1,11 +1,13 @@
 """Stored-energy functions of the layer (physics.md §2), the one place that defines them.
 
-    W(F) = 𝒲(I1) − μ ln J + (κ/2)(J − 1)²,   I1 = F:F (+1 in plane strain),  J = det F
+    W(F) = 𝒲(I1) − μ ln J + (κ/2)(J − 1)²,   I1 = F:F + λ₃²,  J = det F · λ₃
 
-with κ the *first Lamé constant*, κ = 2μν/(1 − 2ν) (not the bulk modulus). In the mixed u–p
-form the volumetric part is replaced by the perturbed Lagrangian p(J − 1) − p²/(2κ), whose
-stationary point p = κ(J − 1) gives W back. The elasticity solver, the J-integral and the phase
-field all take W (or W_mix) from here. Units: μ, κ in MPa, W in MPa = mJ/mm³.
+for a 2D F with out-of-plane stretch λ₃: 1 in plane strain, the hoop stretch λ_θ = 1 + u_r/r
+in axisymmetry (x = r, y = z); a 3D F has no λ₃ term. κ is the *first Lamé constant*,
+κ = 2μν/(1 − 2ν) (not the bulk modulus). In the mixed u–p form the volumetric part is replaced
+by the perturbed Lagrangian p(J − 1) − p²/(2κ), whose stationary point p = κ(J − 1) gives W
+back. The elasticity solver, the J-integral and the phase field all take W (or W_mix) from
+here. Units: μ, κ in MPa, W in MPa = mJ/mm³.
 
 A new law is a subclass of `Material` with its own `psi_iso(I1)`.
 """
@@ -67,12 +69,16 @@ class Material:
         """d𝒲/dI1, MPa (floats or UFL)."""
         raise NotImplementedError
 
-    def invariants(self, F, plane_strain=True):
+    def invariants(self, F, plane_strain=True, hoop=None):
+        """(I1, J) of a 2D F with out-of-plane stretch 1 (plane strain) or `hoop` = λ_θ
+        (axisymmetry; it replaces plane_strain), or of a 3D F (plane_strain False)."""
+        if hoop is not None:
+            return ufl.tr(F.T * F) + hoop ** 2, ufl.det(F) * hoop
         I1 = ufl.tr(F.T * F) + (1.0 if plane_strain else 0.0)
         return I1, ufl.det(F)
 
     def energy(self, F, p=None, plane_strain=True, degradation=(1.0, 1.0), tension_only=False,
-               ln_floor=None):
+               ln_floor=None, hoop=None):
         """g_iso·𝒲(I1) + g_vol·κg(J), MPa, with κg(J) = −μ ln J + (κ/2)(J − 1)²;
         `degradation` = (g_iso, g_vol), e.g. (z² + η, z² + η_κ).
 
@@ -85,8 +91,8 @@ class Material:
 
         `tension_only`: the bulk term (κ/2)(J − 1)² is degraded only where J > 1 (p > 0), so
         that broken material keeps its bulk stiffness in compression and cannot collapse.
-        `ln_floor`: see `log_extended`."""
-        I1, J = self.invariants(F, plane_strain)
+        `ln_floor`: see `log_extended`; `hoop`: see `invariants`."""
+        I1, J = self.invariants(F, plane_strain, hoop)
         g_iso, g_vol = degradation
         g_k = g_vol
         if tension_only:
@@ -97,12 +103,13 @@ class Material:
             bulk = p * (J - 1.0) - p ** 2 / (2.0 * g_k * self.kappa)
         return g_iso * (self.psi_iso(I1) - self.mu * log_extended(J, ln_floor)) + bulk
 
-    def degradable_energy(self, F, p=None, plane_strain=True, tension_only=False, ln_floor=None):
+    def degradable_energy(self, F, p=None, plane_strain=True, tension_only=False, ln_floor=None,
+                          hoop=None):
         """The part of W (MPa) that the phase field degrades, ∂/∂(z²) of the degraded energy:
         𝒲(I1) − μ ln J + (κ/2)(J − 1)², the bulk term only where J > 1 if `tension_only`.
         With the (undegraded) mixed pressure p = κ(J − 1) the bulk term is p²/(2κ): the
         smooth pressure field rather than the noisy J − 1 of a nearly incompressible u."""
-        I1, J = self.invariants(F, plane_strain)
+        I1, J = self.invariants(F, plane_strain, hoop)
         bulk = 0.5 * self.kappa * (J - 1.0) ** 2 if p is None else p ** 2 / (2.0 * self.kappa)
         if tension_only:
             bulk = ufl.conditional(ufl.gt(J - 1.0 if p is None else p, 0.0), bulk, 0.0)
