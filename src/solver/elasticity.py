@@ -1,4 +1,4 @@
-"""Finite-strain plane-strain hyperelasticity on any 2D mesh with named boundaries.
+"""Finite-strain hyperelasticity, plane strain or axisymmetric, on a 2D mesh with named boundaries.
 
 Formulations (physics.md §3):
 
@@ -11,6 +11,11 @@ Loads are driven by one scalar load parameter t: every Dirichlet value is ``valu
 PETSc SNES (Newton, backtracking line search, MUMPS LU); matrices, vectors and the solver are
 created once and reused. A step that does not converge raises `SolveError` after the state is
 restored; `ramp` cuts the step back and records the reason when it finally gives up.
+
+Axisymmetric (``axisymmetric=True``): x is the radius r ≥ 0, y the axial coordinate z, and
+the third principal stretch is the hoop stretch λ_θ = 1 + u_r/r instead of plane strain's 1.
+The integrals are per radian, Π = ∫ W r dr dz − ∫ T·u r dS: energies and reactions are per
+radian, the total (axial) force is 2π × reaction. The axis x = 0 needs u_r = 0 (Dirichlet).
 """
 
 import time
@@ -50,23 +55,47 @@ class Traction:
     per_load: tuple
 
 
+class WeightedMeasure:
+    """A UFL measure with a weight w: ``f * m`` is ∫ f·w dm, and ``m(tag)`` keeps the weight
+    (the axisymmetric r dr dz). UFL hands ``f * m`` to ``__rmul__`` since m is no UFL type."""
+
+    def __init__(self, measure, weight):
+        self.measure, self.weight = measure, weight
+
+    def __call__(self, *args, **kwargs):
+        return WeightedMeasure(self.measure(*args, **kwargs), self.weight)
+
+    def __rmul__(self, integrand):
+        return (integrand * self.weight) * self.measure
+
+
 class HyperelasticSolver:
     """Stationary point of Π(u[, p]) = ∫ W dX − ∫ T·u dS under Dirichlet conditions.
 
     `degradation` = (g_iso, g_vol) multiplies the two parts of W (UFL expressions, e.g. of a
     phase field that the caller updates between solves); `tension_only`, `ln_floor`: see
     `materials.Material.energy`. `inversion_mask`: a UFL expression; det F ≤ 0 is rejected
-    only at quadrature points where it is > 0 (e.g. where the material is not broken)."""
+    only at quadrature points where it is > 0 (e.g. where the material is not broken).
+
+    `axisymmetric`: x = r, y = z (see the module docstring); then `hoop` is λ_θ = 1 + u_r/r
+    (else None: plane strain), `dx` and `ds` are weighted by r, and energies and reactions
+    are per radian (total axial force = 2π × reaction)."""
 
     def __init__(self, domain, material, formulation="mixed", dirichlet=(), tractions=(),
                  quadrature_degree=None, rtol=1e-10, atol=1e-10, max_iterations=25,
                  petsc_prefix="hyper_", degradation=(1.0, 1.0), tension_only=False,
-                 ln_floor=None, inversion_mask=None):
+                 ln_floor=None, inversion_mask=None, axisymmetric=False):
         if formulation not in FORMULATIONS:
             raise InputError("formulation", formulation, f"must be one of {FORMULATIONS}")
         self.domain, self.material, self.formulation = domain, material, formulation
+        self.axisymmetric = bool(axisymmetric)
         msh = domain.mesh
         self.comm = msh.comm
+        if self.axisymmetric:
+            r_min = self.comm.allreduce(float(msh.geometry.x[:, 0].min(initial=np.inf)), op=MPI.MIN)
+            if r_min < -1e-12:
+                raise InputError("axisymmetric", axisymmetric, f"the mesh must lie in x = r >= 0 "
+                                 f"(its smallest x is {r_min:.3g} mm)")
         if formulation == "mixed":
             self.W = C.mixed_functionspace(msh, [("Lagrange", 2, (2,)), ("Lagrange", 1, None)])
             self.V = self.W.sub(0)
@@ -85,11 +114,17 @@ class HyperelasticSolver:
         else:
             self.u, self.p = self.w, None
         self.load = fem.Constant(msh, PETSc.ScalarType(0.0))
+        self.hoop = None
+        if self.axisymmetric:
+            r = ufl.SpatialCoordinate(msh)[0]
+            self.hoop = 1.0 + self.u[0] / r          # λ_θ; r > 0 at every quadrature point
+            self.dx, self.ds = WeightedMeasure(self.dx, r), WeightedMeasure(self.ds, r)
 
         # energy, residual, Jacobian: the math as in physics.md
         self.F = ufl.variable(ufl.Identity(2) + ufl.grad(self.u))
         self.W_density = material.energy(self.F, self.p, degradation=degradation,
-                                         tension_only=tension_only, ln_floor=ln_floor)
+                                         tension_only=tension_only, ln_floor=ln_floor,
+                                         hoop=self.hoop)
         self.inversion_mask = inversion_mask
         self.P = ufl.diff(self.W_density, self.F)
         external = 0
@@ -253,9 +288,10 @@ class HyperelasticSolver:
 
     # ---------------------------------------------------------------- outputs
     def reaction(self, boundary, component):
-        """Reaction force per unit depth (N/mm) on `boundary` in direction `component`, in
-        this model (no symmetry factor): the sum of the unconstrained residual over the
-        constrained dofs, i.e. the consistent nodal reaction."""
+        """Reaction force per unit depth (N/mm), or per radian if axisymmetric (N; the total
+        force is 2π × this), on `boundary` in direction `component`, in this model (no
+        symmetry factor): the sum of the unconstrained residual over the constrained dofs,
+        i.e. the consistent nodal reaction."""
         dofs = self._bc_dofs.get((boundary, component))
         if dofs is None:
             raise InputError("reaction boundary", (boundary, component),
@@ -269,16 +305,18 @@ class HyperelasticSolver:
         return self.comm.allreduce(local, op=MPI.SUM)
 
     def energy(self):
-        """Π of the model (N·mm/mm = N, per unit depth)."""
+        """Π of the model (N·mm/mm = N, per unit depth; N·mm per radian if axisymmetric)."""
         return self.comm.allreduce(fem.assemble_scalar(self.energy_form), op=MPI.SUM)
 
     def min_jacobian(self):
-        """Smallest det F over the quadrature points of the forms (where ln J is evaluated),
-        among those where `inversion_mask` > 0 if one is set."""
+        """Smallest J = det F (· λ_θ if axisymmetric: the 3D J) over the quadrature points of
+        the forms (where ln J is evaluated), among those where `inversion_mask` > 0 if one is
+        set."""
         if not hasattr(self, "_J_expr"):
             msh = self.domain.mesh
             points = C.quadrature_points(self.quadrature_degree)
-            self._J_expr = fem.Expression(ufl.det(self.F), points)
+            J = ufl.det(self.F) if self.hoop is None else ufl.det(self.F) * self.hoop
+            self._J_expr = fem.Expression(J, points)
             self._mask_expr = (None if self.inversion_mask is None
                                else fem.Expression(self.inversion_mask, points))
             self._cells = np.arange(msh.topology.index_map(2).size_local, dtype=np.int32)
