@@ -13,7 +13,8 @@ from solver import compat as C
 from solver.elasticity import Dirichlet, HyperelasticSolver, Traction
 from solver.errors import InputError
 from solver.materials import NeoHookean, PowerLawI1
-from solver.nucleation import nominal_stresses
+from solver.nucleation import DruckerPragerNucleation, Strength, nominal_stresses, uniaxial_state
+from solver.phasefield import PhaseFieldSolver
 
 # left = the axis (u_r = 0), bottom u_z = 0, top u_z = t·H, right (r = R) traction-free
 R, H = 1.0, 2.0
@@ -73,3 +74,21 @@ def test_axisymmetric_mesh_must_lie_in_r_nonnegative():
     with pytest.raises(InputError, match="axisymmetric"):
         HyperelasticSolver(dom, NeoHookean(), "p1", [Dirichlet("left", 0)], axisymmetric=True)
 
+
+MAT = NeoHookean(mu=1.0, nu=0.45)
+NUC = DruckerPragerNucleation(MAT, Strength.from_values(0.5, sigma_hs=1.5), Gc=0.05, eps=0.05, h=0.02)
+
+
+def test_axisymmetric_bar_nucleates_at_the_3d_uniaxial_strength():
+    """z stays 1 up to 0.995 λ_c and has dropped by 1.01 λ_c, with λ_c the axial stretch of
+    true 3D uniaxial tension at the nominal stress σ_ts (the exact strength point)."""
+    lam_c = uniaxial_state(MAT, NUC.strength.sigma_ts)[0]
+    pf = PhaseFieldSolver(rectangle_domain(L=1.0, H=0.2, nx=25, ny=5), MAT, NUC,
+                          [Dirichlet("left", 0), Dirichlet("bottom", 1), Dirichlet("top", 1, per_load=0.2)],
+                          axisymmetric=True)
+    assert pf.elastic.axisymmetric
+    pf.ramp([0.5 * (lam_c - 1), 0.995 * lam_c - 1.0])
+    assert pf.min_z() == pytest.approx(1.0, abs=1e-8)
+    pf.ramp([1.01 * lam_c - 1.0], max_step=0.002)
+    assert pf.min_z() < 0.99
+    pf.destroy()

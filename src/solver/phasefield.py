@@ -12,6 +12,10 @@ Each load step is solved by staggered alternate minimisation: u by Newton at fix
 elasticity solver with degraded W), z by PETSc's bound-constrained Newton (`vinewtonrsls`) at
 fixed u, until z stops changing. Irreversibility is strict (z ≤ z of the last step) by default;
 "threshold" freezes only where z ≤ 0.05, as the group's own codes do.
+
+Plane strain, or axisymmetric with ``axisymmetric=True`` (passed on to the elasticity solver):
+then the principal stretches are the in-plane ones and the hoop stretch λ_θ = 1 + u_r/r, and
+every integral is weighted by r through the elasticity solver's measure (per radian).
 """
 
 import logging
@@ -54,7 +58,8 @@ log = logging.getLogger(__name__)
 
 
 class PhaseFieldSolver:
-    """Staggered u–z solver; `solve(t)` is one load step (a `loading` stepper)."""
+    """Staggered u–z solver; `solve(t)` is one load step (a `loading` stepper).
+    `elastic_options` go to `HyperelasticSolver` (e.g. tractions, axisymmetric)."""
 
     def __init__(self, domain, material, nucleation, dirichlet=(), z_intact=(),
                  formulation="mixed", eta=1e-2, eta_kappa=None, irreversibility="strict",
@@ -100,9 +105,12 @@ class PhaseFieldSolver:
             if tension_only:
                 g_k = ufl.conditional(ufl.gt(el.p, 0.0), g_k, 1.0)
             p = el.p / g_k
-        W = material.degradable_energy(F, p, tension_only=tension_only, ln_floor=ln_floor)
+        W = material.degradable_energy(F, p, tension_only=tension_only, ln_floor=ln_floor,
+                                       hoop=el.hoop)
+        # principal stretches: the in-plane ones and the out-of-plane 1 or λ_θ (a principal
+        # direction in plane strain and in torsion-free axisymmetry alike)
         l1, l2 = principal_stretches_plane_strain(F)
-        s = nominal_stresses(material, (l1, l2, 1.0), p)
+        s = nominal_stresses(material, (l1, l2, 1.0 if el.hoop is None else el.hoop), p)
         nuc = nucleation
         y, dz = ufl.TestFunction(self.Vz), ufl.TrialFunction(self.Vz)
         # The compression switch (1 − sgn I₁) of c_e is discontinuous in u; near a crack tip,
@@ -295,7 +303,8 @@ class PhaseFieldSolver:
 
     # ---------------------------------------------------------------- outputs
     def energies(self):
-        """{"elastic", "dissipated"} of the model, N (per unit depth, N·mm/mm)."""
+        """{"elastic", "dissipated"} of the model, N (per unit depth, N·mm/mm; N·mm per
+        radian if axisymmetric)."""
         return {k: self.comm.allreduce(fem.assemble_scalar(f), op=MPI.SUM)
                 for k, f in self.energy_forms.items()}
 
