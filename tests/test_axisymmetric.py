@@ -92,3 +92,13 @@ def test_axisymmetric_bar_nucleates_at_the_3d_uniaxial_strength():
     pf.ramp([1.01 * lam_c - 1.0], max_step=0.002)
     assert pf.min_z() < 0.99
     pf.destroy()
+
+
+def test_j_integral_refuses_an_axisymmetric_solver():
+    """The domain J-integral is the plane-strain one: it must not silently run axisymmetric."""
+    from solver.jintegral import JIntegral
+
+    s = HyperelasticSolver(rectangle_domain(nx=2, ny=2), NeoHookean(), "p1", BCS, axisymmetric=True)
+    with pytest.raises(InputError, match="axisymmetric"):
+        JIntegral(s, [])
+    s.destroy()

@@ -68,6 +68,10 @@ class JIntegral:
     for the state of `solver` (a HyperelasticSolver), over several plateau+ramp q-domains."""
 
     def __init__(self, solver, tips, domains=DEFAULT_DOMAINS, h_tip=None, form="H"):
+        if getattr(solver, "axisymmetric", False):
+            # the shape derivative of ∫ W(F, λ_θ) r dA has terms in ∂r and ∂λ_θ this form lacks
+            raise InputError("axisymmetric", True, "the J-integral is the plane-strain one; "
+                             "it is not implemented for axisymmetric solvers")
         self.solver, self.tips = solver, list(tips)
         msh = solver.domain.mesh
         self.V1 = C.functionspace(msh, "Lagrange", 1)
