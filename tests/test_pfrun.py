@@ -25,10 +25,13 @@ SHORT = {"geometry": {"crack": "cross", "a": 0.1, "D": 4.0, "H": 1.0},
     ({"geometry": {"crack": "none", "refine": [[0, 0, 1]]}}, "geometry.refine"),
     ({"fracture": {"volumetric": "compression"}}, "fracture.volumetric"),
     ({"solver": {"max_newton": 2.5}}, "solver.max_newton"),
+    ({"kinematics": "plane-stress"}, "kinematics"),
+    ({"kinematics": "axisymmetric"}, "geometry.crack"),        # the cross's V arm is on the axis
     ({"solver": {"tol_z": -1e-4}}, "solver.tol_z"),
 ])
 def test_bad_phasefield_input(change, key):
-    case = {**SHORT, **{k: {**SHORT.get(k, {}), **v} for k, v in change.items()}}
+    case = {**SHORT, **{k: {**SHORT.get(k, {}), **v} if isinstance(v, dict) else v
+                        for k, v in change.items()}}
     with pytest.raises(InputError, match=key):
         resolve_phasefield(case)
 
@@ -134,3 +137,31 @@ def test_poker_chip_without_precrack_nucleates_at_the_centre(tmp_path):
     assert first.stretch == pytest.approx(1.016)
     assert np.hypot(first.min_z_x, first.min_z_y) < 2 * side["h_paths"]
     assert (df[df.stretch < first.stretch].min_z > 0.9).all()
+
+
+def test_axisymmetric_poker_chip_nucleates_at_the_centre_later(tmp_path):
+    """The same poker chip as a disc (axisymmetric, x = r): a crack again nucleates at the
+    centre (z < 0.5 within 2.5ε of it), but later than in plane strain (λ ≈ 1.016 there): in a
+    thin incompressible disc the material flows out radially, and the central pressure is about
+    half that of the strip of the same width (3μεR²/H² against 6μεa²/H²). The force is the
+    whole disc's, in N: at λ = 1.01 it is 29.3 N, 4 % below the thin-disc estimate
+    πR²·E_a·(λ − 1) with E_a = E_0/(1 + E_0/K), E_0 = E(1 + 2S²), S = R/(2H) (checked to 15 %:
+    an approximate formula, but a missing 2π or r weight would be off by far more)."""
+    case = {"geometry": {"crack": "none", "D": 10.0, "H": 1.0, "refine": [[0.0, 0.0, 0.5, 0.0]]},
+            "material": {"nu": 0.4995}, "kinematics": "axisymmetric",
+            "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "eps": 0.02, "h_over_eps": 0.33},
+            "stretches": {"values": [1.01, 1.02, 1.024, 1.028, 1.03]},
+            "output": {"fields": False, "picture": False}}
+    side = run_phasefield(case, tmp_path / "disc", progress=None)
+    assert side["status"] == "ok", side["stopped"]
+    assert side["force_unit"] == "N"
+    df = pd.read_csv(tmp_path / "disc" / "history.csv")
+    first = df[df.min_z < 0.5].iloc[0]
+    assert first.stretch > 1.016
+    assert np.hypot(first.min_z_x, first.min_z_y) < 2.5 * 0.02
+    assert (df[df.stretch < first.stretch].min_z > 0.99).all()
+    mu, nu, R, H = 1.0, 0.4995, 5.0, 1.0
+    E, K, S = 2 * mu * (1 + nu), 2 * mu * (1 + nu) / (3 * (1 - 2 * nu)), R / (2 * H)
+    Ea = E * (1 + 2 * S ** 2)
+    Ea = Ea / (1 + Ea / K)
+    assert df.force.iloc[0] == pytest.approx(np.pi * R ** 2 * Ea * 0.01, rel=0.15)

@@ -4,7 +4,8 @@ segments where cracks may nucleate), staggered solve over λ, history table, sid
 pictures, written atomically.
 
 Output directory:
-  history.csv      per λ: force (N/mm), elastic and dissipated energy (N), broken-zone extents
+  history.csv      per λ: force on the layer (N/mm; N for the axisymmetric disc), elastic and
+                   dissipated energy of the meshed model (N; N·mm per radian), broken-zone extents
                    along x and y from the crossing point and arm growth (mm), leading arm,
                    min z and where it is (mm), staggered passes, step, wall time
   phasefield.json  resolved parameters, nucleation constants (δ^ε, β₁, β₂, W_ts, W_hs), actual
@@ -14,6 +15,7 @@ Output directory:
 """
 
 import copy
+import math
 import shutil
 import time
 
@@ -38,6 +40,7 @@ PHASEFIELD_DEFAULTS = {
     "geometry": dict(cfgmod.JCURVE_DEFAULTS["geometry"], path_length=None, refine=None),
     "material": dict(cfgmod.JCURVE_DEFAULTS["material"]),
     "formulation": "mixed",
+    "kinematics": "plane-strain",
     "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "sigma_cs": None, "eps": 0.02,
                  "h_over_eps": 0.2, "eta": 1e-2, "eta_kappa": None, "irreversibility": "strict",
                  "volumetric": "all"},
@@ -47,6 +50,7 @@ PHASEFIELD_DEFAULTS = {
                "switch": "lagged", "max_newton": 50},
     "output": {"fields": True, "picture": True},
 }
+KINEMATICS = ("plane-strain", "axisymmetric")
 COLUMNS = ["stretch", "force", "elastic_energy", "dissipated_energy", "extent_x", "extent_y",
            "growth_H", "growth_V", "leading_arm", "min_z", "min_z_x", "min_z_y", "passes", "cutbacks", "wall_time"]
 
@@ -68,6 +72,11 @@ def resolve_phasefield(given):
     except InputError as err:
         raise InputError(f"fracture.{err.key}", err.value, err.allowed) from None
     g = cfg["geometry"]
+    if cfg["kinematics"] not in KINEMATICS:
+        raise InputError("kinematics", cfg["kinematics"], f"one of {', '.join(KINEMATICS)}")
+    if cfg["kinematics"] == "axisymmetric" and g["crack"] not in ("none", "horizontal"):
+        raise InputError("geometry.crack", g["crack"], "axisymmetric layers (x = r) take 'none' or "
+                         "'horizontal' (a penny-shaped crack); a vertical arm would lie on the axis")
     for seg in g["refine"] or ():
         if not (isinstance(seg, (list, tuple)) and len(seg) == 4
                 and all(isinstance(v, (int, float)) for v in seg)):
@@ -156,13 +165,17 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
                                                                 sigma_cs=fr["sigma_cs"]),
                                       fr["Gc"], fr["eps"], h)
         plates = [n for n in ("top", "bottom") if n in domain.names]
+        axisymmetric = cfg["kinematics"] == "axisymmetric"
+        # reaction of the model → force on the whole layer: mirror about x = 0 per unit depth
+        # (N/mm), or the whole disc (N) when axisymmetric (reaction per radian × 2π)
+        factor, force_unit = (2.0 * math.pi, "N") if axisymmetric else (force_factor(geom), "N/mm")
         origin = (0.0, geom.yc)
         pf = PhaseFieldSolver(domain, mat, nuc, layer_conditions(geom), z_intact=plates,
                               formulation=cfg["formulation"], eta=fr["eta"], eta_kappa=fr["eta_kappa"],
                               irreversibility=fr["irreversibility"], tol_z=sc["tol_z"],
                               max_passes=sc["max_passes"], acceleration=sc["acceleration"],
                               switch=sc["switch"], volumetric=fr["volumetric"], origin=origin,
-                              max_iterations=sc["max_newton"])
+                              max_iterations=sc["max_newton"], axisymmetric=axisymmetric)
         rows, status, why, failed_step = [], "ok", "reached the last stretch", None
         if resumed is not None:
             rows, load, arrays = resumed
@@ -178,7 +191,7 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
             ex, ey = pf.broken_extent()
             gh, gv, lead = arm_growth(geom, ex, ey)
             e = pf.energies()
-            row = {"stretch": 1.0 + t, "force": force_factor(geom) * pf.elastic.reaction("top", 1),
+            row = {"stretch": 1.0 + t, "force": factor * pf.elastic.reaction("top", 1),
                    "elastic_energy": e["elastic"], "dissipated_energy": e["dissipated"],
                    "extent_x": ex, "extent_y": ey, "growth_H": gh, "growth_V": gv, "leading_arm": lead,
                    "min_z": pf.min_z(), **dict(zip(("min_z_x", "min_z_y"), pf.min_z_point())),
@@ -186,7 +199,7 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
                    "wall_time": st.wall_time}
             rows.append(row)
             if progress and comm.rank == 0:
-                progress(f"λ = {row['stretch']:.4f}  force = {row['force']:.4g} N/mm  growth H/V = "
+                progress(f"λ = {row['stretch']:.4f}  force = {row['force']:.4g} {force_unit}  growth H/V = "
                          f"{gh:.3g}/{gv:.3g} mm  min z = {row['min_z']:.3f}  passes {st.newton_iterations}"
                          f"  {st.wall_time:.1f} s")
             ckpt.save(rows, t, **pf.state())
@@ -220,7 +233,8 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
                    "last_stretch": rows[-1]["stretch"] if rows else 1.0,
                    "first_growth": next(({"stretch": r["stretch"], "arm": r["leading_arm"]}
                                          for r in rows if r["leading_arm"] != "none"), None),
-                   "failed_step": failed_step,
+                   "failed_step": failed_step, "kinematics": cfg["kinematics"],
+                   "force_unit": force_unit,
                    "parameters": cfg, "material": mat.describe(), "nucleation": nuc.describe(),
                    "h_paths": h, "mesh": domain.statistics(), "stats": pf.stats,
                    "timings": pf.timings, "irreversibility": fr["irreversibility"],
