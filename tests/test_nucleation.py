@@ -1,6 +1,7 @@
 """The Drucker–Prager driving force (physics.md §5): exact points, signs, strength input."""
 
 
+import numpy as np
 import pytest
 
 from solver.errors import InputError
@@ -80,3 +81,31 @@ def test_linear_elastic_strength_energies_are_the_textbook_ones():
     for state_of, sigma in ((uniaxial_state, st.sigma_ts), (hydrostatic_state, st.sigma_hs)):
         assert abs(driving_at(model, state_of(mat, sigma))) < 1e-9 * model.constant
         assert driving_at(model, state_of(mat, 1.05 * sigma)) > 0
+
+
+def test_strength_scatter_patches_and_fields():
+    """±10 % patches: reproducible from the seed, constant within a patch, inside the range;
+    the scattered DG0 constants are those of the strength σ_hs·factor, cell by cell (1e-12)."""
+    from helpers import rectangle_domain
+    from solver import compat as C
+    from solver.nucleation import patch_factors
+
+    pts = np.array([[0.01, 0.01], [0.09, 0.05], [0.15, 0.01], [1.23, 0.31]])
+    f = patch_factors(pts, 0.1, 0.1, seed=7)
+    assert np.array_equal(f, patch_factors(pts, 0.1, 0.1, seed=7))
+    assert f[0] == f[1] and f[0] != f[2]                  # same patch, neighbouring patch
+    assert not np.array_equal(f, patch_factors(pts, 0.1, 0.1, seed=8))
+    many = patch_factors(np.random.default_rng(0).uniform(0, 5, (2000, 2)), 0.1, 0.1, seed=1)
+    assert many.min() >= 0.9 and many.max() <= 1.1 and many.max() - many.min() > 0.15
+
+    mat = LinearElastic(mu=0.05, nu=0.4995)
+    base = DruckerPragerNucleation(mat, Strength.from_values(0.24, sigma_cs=0.3086), 0.075, 0.02, 0.004)
+    dom = rectangle_domain(L=0.3, H=0.2, nx=3, ny=2)
+    V0 = C.functionspace(dom.mesh, "DG", 0)
+    n0 = V0.dofmap.index_map.size_local
+    fac = patch_factors(V0.tabulate_dof_coordinates()[:n0], 0.1, 0.1, seed=3)
+    sc = base.scattered(V0, fac)
+    for c in range(n0):
+        ref = DruckerPragerNucleation(mat, Strength(0.24, base.strength.sigma_hs * fac[c]), 0.075, 0.02, 0.004)
+        for name in ("delta", "beta1", "beta2", "W_hs", "constant"):
+            assert getattr(sc, name).x.array[c] == pytest.approx(getattr(ref, name), rel=1e-12)

@@ -26,6 +26,8 @@ SHORT = {"geometry": {"crack": "cross", "a": 0.1, "D": 4.0, "H": 1.0},
     ({"fracture": {"volumetric": "compression"}}, "fracture.volumetric"),
     ({"solver": {"max_newton": 2.5}}, "solver.max_newton"),
     ({"kinematics": "plane-stress"}, "kinematics"),
+    ({"fracture": {"sigma_hs_scatter": {"amplitude": 1.5}}}, "fracture.sigma_hs_scatter.amplitude"),
+    ({"fracture": {"sigma_hs_scatter": {"size": 0.1}}}, "fracture.sigma_hs_scatter"),
     ({"kinematics": "axisymmetric"}, "geometry.crack"),        # the cross's V arm is on the axis
     ({"solver": {"tol_z": -1e-4}}, "solver.tol_z"),
 ])

@@ -177,7 +177,7 @@ class HyperelasticSolver:
     def _assemble_residual(self, snes, x, b):
         t0 = time.perf_counter()
         assembly.set_state(x, self.x)
-        self._min_J = self.min_jacobian()
+        self._min_J = self.min_jacobian() if self.material.positive_J else np.inf
         if self._min_J <= 0.0:
             # outside the domain of W (ln J): an infinite residual makes the line search
             # backtrack instead of accepting an inverted state
@@ -229,7 +229,7 @@ class HyperelasticSolver:
                 for _ in range(4):   # an extrapolation that inverts elements is scaled back
                     self.x.array[:] = x1 + s * (x1 - x0)
                     self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
-                    if self.min_jacobian() > 0.0:
+                    if not self.material.positive_J or self.min_jacobian() > 0.0:
                         return
                     s *= 0.25
                 self.x.array[:] = x1

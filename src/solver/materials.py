@@ -44,6 +44,7 @@ class Material:
     nu: float = 0.45
 
     law = "abstract"
+    positive_J = True     # W is defined only for det F > 0 (the solvers reject inverted states)
 
     def __post_init__(self):
         if not (self.mu > 0):
@@ -187,6 +188,7 @@ class LinearElastic(Material):
     p²/(2 g_vol λ)); the strength surface uses the principal Cauchy stresses 2με_i + λ tr ε."""
 
     law = "linear"
+    positive_J = False    # small strain: any displacement gradient is admissible
 
     def _strain(self, F, hoop=None):
         """(ε:ε, tr ε) of ε = sym(F − I) with ε_33 = λ_θ − 1 (axisymmetric) or 0."""

@@ -147,8 +147,45 @@ class DruckerPragerNucleation:
         """2zW − c_e − (3/8)δ^εG_c/ε: > 0 where an intact point (z = 1) wants to break."""
         return 2.0 * z * W - self.ce(s, z, W, switch) - self.constant
 
+    def scattered(self, V0, factors):
+        """A copy whose σ_hs is σ_hs·factor cell by cell: δ^ε, β₁, β₂, W_hs and the constant
+        term become DG0 Functions on V0 (one value per owned cell of `factors`, ghosts
+        updated). Used for the strength scatter of Kamarei et al. (2024)."""
+        import copy
+
+        import dolfinx.fem as fem
+
+        out = copy.copy(self)
+        factors = np.asarray(factors, dtype=float)
+        values = {f: DruckerPragerNucleation(self.material, Strength(self.strength.sigma_ts,
+                                                                     self.strength.sigma_hs * f),
+                                             self.Gc, self.eps, self.h) for f in np.unique(factors)}
+        out.scatter = {"min": float(factors.min(initial=1.0)), "max": float(factors.max(initial=1.0))}
+        for name in ("delta", "beta1", "beta2", "W_hs", "constant"):
+            fn = fem.Function(V0, name=name)
+            fn.x.array[: len(factors)] = [getattr(values[f], name) for f in factors]
+            fn.x.scatter_forward()
+            setattr(out, name, fn)
+        return out
+
     def describe(self):
+        if hasattr(self, "scatter"):
+            return {"sigma_ts": self.strength.sigma_ts, "sigma_hs": self.strength.sigma_hs,
+                    "sigma_hs_factor_range": [self.scatter["min"], self.scatter["max"]],
+                    "Gc": self.Gc, "eps": self.eps, "h": self.h, "W_ts": self.W_ts}
         return {"sigma_ts": self.strength.sigma_ts, "sigma_hs": self.strength.sigma_hs,
                 "sigma_cs": self.strength.sigma_cs, "Gc": self.Gc, "eps": self.eps, "h": self.h,
                 "W_ts": self.W_ts, "W_hs": self.W_hs, "delta": self.delta,
                 "beta1": self.beta1, "beta2": self.beta2}
+
+
+def patch_factors(points, patch, amplitude, seed):
+    """Strength factors uniform in [1 − amplitude, 1 + amplitude], one per square patch of side
+    `patch` (mm) containing each point (x, y); reproducible from `seed` and independent of the
+    mesh partition (each patch draws from its own seeded generator)."""
+    ij = np.floor(np.asarray(points)[:, :2] / patch).astype(np.int64)
+    out = np.empty(len(ij))
+    for k, (i, j) in enumerate(ij):
+        rng = np.random.default_rng([int(seed), int(i) + 2 ** 31, int(j) + 2 ** 31])
+        out[k] = rng.uniform(1.0 - amplitude, 1.0 + amplitude)
+    return out

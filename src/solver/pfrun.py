@@ -31,7 +31,7 @@ from .domain import Domain
 from .errors import InputError, SolveError
 from .geometry import build_mesh
 from .layer import force_factor, layer_conditions
-from .nucleation import DruckerPragerNucleation, Strength
+from .nucleation import DruckerPragerNucleation, Strength, patch_factors
 from .output import atomic_directory, write_json, write_table
 from .phasefield import PhaseFieldSolver, check_options
 from .provenance import versions
@@ -43,7 +43,7 @@ PHASEFIELD_DEFAULTS = {
     "kinematics": "plane-strain",
     "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "sigma_cs": None, "eps": 0.02,
                  "h_over_eps": 0.2, "eta": 1e-2, "eta_kappa": None, "irreversibility": "strict",
-                 "volumetric": "all"},
+                 "volumetric": "all", "sigma_hs_scatter": None},
     "stretches": {"stop": 1.2, "num": 40, "values": None},
     "stop": {"arm_growth": None},
     "solver": {"tol_z": 1e-4, "max_passes": 200, "acceleration": "anderson", "max_cutbacks": 8,
@@ -62,6 +62,17 @@ def resolve_phasefield(given):
     for key in ("Gc", "eps", "h_over_eps", "eta"):
         cfgmod.check_number(cfg, f"fracture.{key}", positive=True)
     cfgmod.check_number(cfg, "solver.tol_z", positive=True)
+    sc = fr["sigma_hs_scatter"]
+    if sc is not None:
+        if not isinstance(sc, dict) or set(sc) - {"amplitude", "patch", "seed"}:
+            raise InputError("fracture.sigma_hs_scatter", sc, "a mapping {amplitude, patch (mm), seed}")
+        sc = fr["sigma_hs_scatter"] = {"amplitude": 0.1, "patch": 0.1, "seed": 0, **sc}
+        if not (isinstance(sc["amplitude"], (int, float)) and 0 <= sc["amplitude"] < 1):
+            raise InputError("fracture.sigma_hs_scatter.amplitude", sc["amplitude"], "in [0, 1)")
+        if not (isinstance(sc["patch"], (int, float)) and sc["patch"] > 0):
+            raise InputError("fracture.sigma_hs_scatter.patch", sc["patch"], "a patch size > 0 (mm)")
+        if not isinstance(sc["seed"], int):
+            raise InputError("fracture.sigma_hs_scatter.seed", sc["seed"], "an integer")
     for key in ("max_passes", "max_newton", "max_cutbacks"):
         cfgmod.check_number(cfg, f"solver.{key}", positive=True, integer=True)
     if fr["h_over_eps"] > 0.34:
@@ -164,6 +175,12 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
         nuc = DruckerPragerNucleation(mat, Strength.from_values(fr["sigma_ts"], sigma_hs=fr["sigma_hs"],
                                                                 sigma_cs=fr["sigma_cs"]),
                                       fr["Gc"], fr["eps"], h)
+        if fr["sigma_hs_scatter"] is not None:
+            scat = fr["sigma_hs_scatter"]
+            V0 = C.functionspace(domain.mesh, "DG", 0)
+            n0 = V0.dofmap.index_map.size_local
+            nuc = nuc.scattered(V0, patch_factors(V0.tabulate_dof_coordinates()[:n0], scat["patch"],
+                                                  scat["amplitude"], scat["seed"]))
         plates = [n for n in ("top", "bottom") if n in domain.names]
         axisymmetric = cfg["kinematics"] == "axisymmetric"
         # reaction of the model → force on the whole layer: mirror about x = 0 per unit depth
