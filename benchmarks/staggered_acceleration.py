@@ -38,7 +38,8 @@ def run(acceleration, tmp):
     nuc = DruckerPragerNucleation(mat, Strength.from_values(sts, sigma_hs=1.5 * sts), Gc, eps, h)
     sig_c = np.sqrt(Gc / tada_griffith(1.0, a, 10.0, mat))
     pf = PhaseFieldSolver(dom, mat, nuc, [Dirichlet("sym_x", 0), Dirichlet("sym_y", 1)],
-                          tractions=[Traction("top", (0.0, 1.0))], acceleration=acceleration)
+                          tractions=[Traction("top", (0.0, 1.0))], acceleration=acceleration,
+                          eta=1e-5, switch="implicit")   # as measured for the README
     rows = []
     t0 = time.perf_counter()
 
