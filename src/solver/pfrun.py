@@ -33,7 +33,7 @@ from .geometry import build_mesh
 from .layer import force_factor, layer_conditions
 from .nucleation import DruckerPragerNucleation, Strength, patch_factors
 from .output import atomic_directory, write_json, write_table
-from .phasefield import PhaseFieldSolver, check_options
+from .phasefield import BROKEN, PhaseFieldSolver, check_options
 from .provenance import versions
 
 PHASEFIELD_DEFAULTS = {
@@ -295,9 +295,15 @@ def picture(pf, path, stretch):
     u = u1.x.array.reshape(-1, 2)
     z = pf.z.x.array
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    # broken cells (z < 0.05 at all vertices) carry no stress and their deformed shape means
+    # nothing (with a tiny η it can be anything): the deformed panel shows them as holes
+    broken = (z[tri] < BROKEN).all(axis=1)
     for ax, xy, title in ((axes[0], X, "reference"), (axes[1], X + u, f"deformed, λ = {stretch:.3f}")):
-        m = ax.tripcolor(Triangulation(xy[:, 0], xy[:, 1], tri), z, cmap="inferno", vmin=0, vmax=1,
-                         shading="gouraud")
+        T = Triangulation(xy[:, 0], xy[:, 1], tri)
+        if xy is not X:
+            T.set_mask(broken)
+            xy = xy[np.unique(tri[~broken])] if (~broken).any() else xy
+        m = ax.tripcolor(T, z, cmap="inferno", vmin=0, vmax=1, shading="gouraud")
         ax.set_aspect("equal")
         ax.set_title(title)
         ax.set_xlabel("x (mm)")
