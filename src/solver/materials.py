@@ -16,6 +16,7 @@ import math
 from dataclasses import dataclass
 
 import ufl
+from scipy.optimize import brentq
 
 from .errors import InputError
 
@@ -31,6 +32,26 @@ def log_extended(J, floor=None):
     d = J - floor
     return ufl.conditional(ufl.gt(J, floor), ufl.ln(ufl.max_value(J, floor)),
                            math.log(floor) + d / floor - d ** 2 / (2.0 * floor ** 2))
+
+
+def _root_increasing(f, x0):
+    """Root of an increasing f: bracket by expanding from x0 (> 0) geometrically."""
+    lo, hi = x0, x0
+    while f(lo) > 0:
+        lo *= 0.5
+        if lo < 1e-12:
+            raise ValueError("no root: f > 0 down to 1e-12")
+    while f(hi) < 0:
+        hi *= 2.0
+        if hi > 1e12:
+            raise ValueError("no root: f < 0 up to 1e12")
+    return brentq(f, lo, hi, xtol=1e-15, rtol=1e-14)
+
+
+def bulk_degradation(g_vol, growth, tension_only=False):
+    """The factor on the bulk term: g_vol, or with `tension_only` g_vol only where `growth`
+    (J − 1, tr ε or the pressure) is > 0 and 1 elsewhere."""
+    return ufl.conditional(ufl.gt(growth, 0.0), g_vol, 1.0) if tension_only else g_vol
 
 
 @dataclass(frozen=True)
@@ -78,43 +99,49 @@ class Material:
         I1 = ufl.tr(F.T * F) + (1.0 if plane_strain else 0.0)
         return I1, ufl.det(F)
 
+    def kinematic_parts(self, F, plane_strain=True, hoop=None, ln_floor=None):
+        """(shear part 𝒲(I1) − μ ln J, volume change J − 1) with W = shear + (κ/2)(J − 1)²;
+        `ln_floor`: see `log_extended`; `hoop`: see `invariants`."""
+        I1, J = self.invariants(F, plane_strain, hoop)
+        return self.psi_iso(I1) - self.mu * log_extended(J, ln_floor), J - 1.0
+
     def energy(self, F, p=None, plane_strain=True, degradation=(1.0, 1.0), tension_only=False,
                ln_floor=None, hoop=None):
-        """g_iso·𝒲(I1) + g_vol·κg(J), MPa, with κg(J) = −μ ln J + (κ/2)(J − 1)²;
-        `degradation` = (g_iso, g_vol), e.g. (z² + η, z² + η_κ).
+        """g_iso·(shear part) + g_vol·(κ/2)(volume change)², MPa (`kinematic_parts`; for the
+        hyperelastic laws g_iso·[𝒲(I1) − μ ln J] + g_vol·(κ/2)(J − 1)²); `degradation` =
+        (g_iso, g_vol), e.g. (z² + η, z² + η_κ). −μ ln J goes with 𝒲 so that degraded
+        material stays stress-free at F = I for any (g_iso, g_vol).
 
-        With a pressure p the mixed density g_iso·𝒲 − g_vol·μ ln J + p(J − 1) − p²/(2 g_vol κ)
-        is returned, whose stationary point p = g_vol·κ(J − 1) gives the same energy: p is the
+        With a pressure p the mixed density g_iso·(shear) + p(J − 1) − p²/(2 g_vol κ) is
+        returned, whose stationary point p = g_vol·κ(J − 1) gives the same energy: p is the
         *degraded* pressure. (Degrading p(J − 1) − p²/(2κ) as a whole instead is the same
         continuum energy but a bad discretisation: the continuous P1 pressure of a damaged cell
         is set by its intact neighbours, and at fixed p > μ the cell minimises
         −μ ln J + p(J − 1) at J = μ/p < 1, i.e. it collapses and inverts under tension.)
 
-        `tension_only`: the bulk term (κ/2)(J − 1)² is degraded only where J > 1 (p > 0), so
-        that broken material keeps its bulk stiffness in compression and cannot collapse.
-        `ln_floor`: see `log_extended`; `hoop`: see `invariants`."""
-        I1, J = self.invariants(F, plane_strain, hoop)
+        `tension_only`: the bulk term is degraded only where the volume grows (p > 0), so that
+        broken material keeps its bulk stiffness in compression."""
+        shear, v = self.kinematic_parts(F, plane_strain, hoop, ln_floor)
         g_iso, g_vol = degradation
-        g_k = g_vol
-        if tension_only:
-            g_k = ufl.conditional(ufl.gt(J if p is None else p, 1.0 if p is None else 0.0), g_vol, 1.0)
+        g_k = bulk_degradation(g_vol, v if p is None else p, tension_only)
         if p is None:
-            bulk = g_k * 0.5 * self.kappa * (J - 1.0) ** 2
+            bulk = g_k * 0.5 * self.kappa * v ** 2
         else:
-            bulk = p * (J - 1.0) - p ** 2 / (2.0 * g_k * self.kappa)
-        return g_iso * (self.psi_iso(I1) - self.mu * log_extended(J, ln_floor)) + bulk
+            bulk = p * v - p ** 2 / (2.0 * g_k * self.kappa)
+        return g_iso * shear + bulk
 
     def degradable_energy(self, F, p=None, plane_strain=True, tension_only=False, ln_floor=None,
                           hoop=None):
         """The part of W (MPa) that the phase field degrades, ∂/∂(z²) of the degraded energy:
-        𝒲(I1) − μ ln J + (κ/2)(J − 1)², the bulk term only where J > 1 if `tension_only`.
-        With the (undegraded) mixed pressure p = κ(J − 1) the bulk term is p²/(2κ): the
-        smooth pressure field rather than the noisy J − 1 of a nearly incompressible u."""
-        I1, J = self.invariants(F, plane_strain, hoop)
-        bulk = 0.5 * self.kappa * (J - 1.0) ** 2 if p is None else p ** 2 / (2.0 * self.kappa)
+        the shear part + (κ/2)(volume change)², the bulk term only where the volume grows if
+        `tension_only`. With the (undegraded) mixed pressure p = κ(J − 1) the bulk term is
+        p²/(2κ): the smooth pressure field rather than the noisy J − 1 of a nearly
+        incompressible u."""
+        shear, v = self.kinematic_parts(F, plane_strain, hoop, ln_floor)
+        bulk = 0.5 * self.kappa * v ** 2 if p is None else p ** 2 / (2.0 * self.kappa)
         if tension_only:
-            bulk = ufl.conditional(ufl.gt(J - 1.0 if p is None else p, 0.0), bulk, 0.0)
-        return self.psi_iso(I1) - self.mu * log_extended(J, ln_floor) + bulk
+            bulk = ufl.conditional(ufl.gt(v if p is None else p, 0.0), bulk, 0.0)
+        return shear + bulk
 
     # principal-value forms used by the strength surface (floats or UFL)
     def principal_stretches(self, F):
@@ -137,6 +164,21 @@ class Material:
         l1, l2, l3 = stretches
         I1, J = l1 ** 2 + l2 ** 2 + l3 ** 2, l1 * l2 * l3
         return self.psi_iso(I1) - self.mu * math.log(J) + 0.5 * self.kappa * (J - 1.0) ** 2
+
+    def uniaxial_state(self, s):
+        """Principal stretches (λ, λ_t, λ_t) of uniaxial tension with nominal stress s (MPa),
+        s2 = s3 = 0, by 1-D root finding on the actual W."""
+        def lateral(l1):
+            return _root_increasing(lambda lt: self.principal_stresses((l1, lt, lt))[1], 1.0)
+
+        l1 = _root_increasing(lambda l: self.principal_stresses((l, lateral(l), lateral(l)))[0] - s, 1.0)
+        lt = lateral(l1)
+        return (l1, lt, lt)
+
+    def hydrostatic_state(self, s):
+        """Principal stretches (λ, λ, λ) of hydrostatic tension with nominal stress s (MPa)."""
+        lam = _root_increasing(lambda l: self.principal_stresses((l, l, l))[0] - s, 1.0)
+        return (lam, lam, lam)
 
     def describe(self):
         return {"law": self.law, "mu": self.mu, "nu": self.nu, "kappa": self.kappa}
@@ -190,32 +232,11 @@ class LinearElastic(Material):
     law = "linear"
     positive_J = False    # small strain: any displacement gradient is admissible
 
-    def _strain(self, F, hoop=None):
-        """(ε:ε, tr ε) of ε = sym(F − I) with ε_33 = λ_θ − 1 (axisymmetric) or 0."""
+    def kinematic_parts(self, F, plane_strain=True, hoop=None, ln_floor=None):
+        """(μ ε:ε, tr ε) of ε = sym(F − I) with ε_33 = λ_θ − 1 (axisymmetric) or 0."""
         eps = ufl.sym(F - ufl.Identity(2))
         e3 = 0.0 if hoop is None else hoop - 1.0
-        return ufl.inner(eps, eps) + e3 ** 2, ufl.tr(eps) + e3
-
-    def energy(self, F, p=None, plane_strain=True, degradation=(1.0, 1.0), tension_only=False,
-               ln_floor=None, hoop=None):
-        ee, tr = self._strain(F, hoop)
-        g_iso, g_vol = degradation
-        g_k = g_vol
-        if tension_only:
-            g_k = ufl.conditional(ufl.gt(tr if p is None else p, 0.0), g_vol, 1.0)
-        if p is None:
-            bulk = g_k * 0.5 * self.kappa * tr ** 2
-        else:
-            bulk = p * tr - p ** 2 / (2.0 * g_k * self.kappa)
-        return g_iso * self.mu * ee + bulk
-
-    def degradable_energy(self, F, p=None, plane_strain=True, tension_only=False, ln_floor=None,
-                          hoop=None):
-        ee, tr = self._strain(F, hoop)
-        bulk = 0.5 * self.kappa * tr ** 2 if p is None else p ** 2 / (2.0 * self.kappa)
-        if tension_only:
-            bulk = ufl.conditional(ufl.gt(tr if p is None else p, 0.0), bulk, 0.0)
-        return self.mu * ee + bulk
+        return self.mu * (ufl.inner(eps, eps) + e3 ** 2), ufl.tr(eps) + e3
 
     def principal_stretches(self, F):
         """1 + the in-plane principal strains of ε = sym(F − I)."""
@@ -228,12 +249,12 @@ class LinearElastic(Material):
         vol = self.kappa * (e[0] + e[1] + e[2]) if p is None else p
         return tuple(2.0 * self.mu * ei + vol for ei in e)
 
-    def exact_uniaxial_state(self, s):
+    def uniaxial_state(self, s):
         """1 + principal strains of uniaxial stress s: (s/E, −νs/E, −νs/E)."""
         e = s / self.youngs_modulus
         return (1.0 + e, 1.0 - self.nu * e, 1.0 - self.nu * e)
 
-    def exact_hydrostatic_state(self, s):
+    def hydrostatic_state(self, s):
         """1 + principal strains of hydrostatic stress s: s/(3K), K = λ + 2μ/3."""
         e = s / (3.0 * self.kappa + 2.0 * self.mu)
         return (1.0 + e,) * 3

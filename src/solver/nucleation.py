@@ -16,7 +16,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import ufl
-from scipy.optimize import brentq
 
 from .errors import InputError
 
@@ -68,39 +67,14 @@ def energy_principal(material, stretches):
     return material.principal_energy(stretches)
 
 
-def _root_increasing(f, x0):
-    """Root of an increasing f: bracket by expanding from x0 (> 0) geometrically."""
-    lo, hi = x0, x0
-    while f(lo) > 0:
-        lo *= 0.5
-        if lo < 1e-12:
-            raise ValueError("no root: f > 0 down to 1e-12")
-    while f(hi) < 0:
-        hi *= 2.0
-        if hi > 1e12:
-            raise ValueError("no root: f < 0 up to 1e12")
-    return brentq(f, lo, hi, xtol=1e-15, rtol=1e-14)
-
-
 def uniaxial_state(material, s_target):
     """Stretches (λ, λ_t, λ_t) of uniaxial tension with nominal stress s_target (s2 = s3 = 0)."""
-    if hasattr(material, "exact_uniaxial_state"):
-        return material.exact_uniaxial_state(s_target)
-    def lateral(l1):
-        return _root_increasing(lambda lt: nominal_stresses(material, (l1, lt, lt))[1], 1.0)
-
-    l1 = _root_increasing(lambda l: nominal_stresses(material, (l, lateral(l), lateral(l)))[0]
-                          - s_target, 1.0)
-    lt = lateral(l1)
-    return (l1, lt, lt)
+    return material.uniaxial_state(s_target)
 
 
 def hydrostatic_state(material, s_target):
     """Stretches (λ, λ, λ) of hydrostatic tension with nominal stress s_target."""
-    if hasattr(material, "exact_hydrostatic_state"):
-        return material.exact_hydrostatic_state(s_target)
-    lam = _root_increasing(lambda l: nominal_stresses(material, (l, l, l))[0] - s_target, 1.0)
-    return (lam, lam, lam)
+    return material.hydrostatic_state(s_target)
 
 
 # ------------------------------------------------------------------ the driving force
@@ -169,14 +143,12 @@ class DruckerPragerNucleation:
         return out
 
     def describe(self):
-        if hasattr(self, "scatter"):
-            return {"sigma_ts": self.strength.sigma_ts, "sigma_hs": self.strength.sigma_hs,
-                    "sigma_hs_factor_range": [self.scatter["min"], self.scatter["max"]],
-                    "Gc": self.Gc, "eps": self.eps, "h": self.h, "W_ts": self.W_ts}
-        return {"sigma_ts": self.strength.sigma_ts, "sigma_hs": self.strength.sigma_hs,
-                "sigma_cs": self.strength.sigma_cs, "Gc": self.Gc, "eps": self.eps, "h": self.h,
-                "W_ts": self.W_ts, "W_hs": self.W_hs, "delta": self.delta,
-                "beta1": self.beta1, "beta2": self.beta2}
+        out = {"sigma_ts": self.strength.sigma_ts, "sigma_hs": self.strength.sigma_hs,
+               "sigma_cs": self.strength.sigma_cs, "Gc": self.Gc, "eps": self.eps, "h": self.h,
+               "W_ts": self.W_ts}
+        if hasattr(self, "scatter"):     # W_hs, δ^ε, β₁, β₂ vary from cell to cell
+            return {**out, "sigma_hs_factor_range": [self.scatter["min"], self.scatter["max"]]}
+        return {**out, "W_hs": self.W_hs, "delta": self.delta, "beta1": self.beta1, "beta2": self.beta2}
 
 
 def patch_factors(points, patch, amplitude, seed):
@@ -184,8 +156,7 @@ def patch_factors(points, patch, amplitude, seed):
     `patch` (mm) containing each point (x, y); reproducible from `seed` and independent of the
     mesh partition (each patch draws from its own seeded generator)."""
     ij = np.floor(np.asarray(points)[:, :2] / patch).astype(np.int64)
-    out = np.empty(len(ij))
-    for k, (i, j) in enumerate(ij):
-        rng = np.random.default_rng([int(seed), int(i) + 2 ** 31, int(j) + 2 ** 31])
-        out[k] = rng.uniform(1.0 - amplitude, 1.0 + amplitude)
-    return out
+    patches, which = np.unique(ij, axis=0, return_inverse=True)
+    draws = np.array([np.random.default_rng([int(seed), int(i) + 2 ** 31, int(j) + 2 ** 31])
+                      .uniform(1.0 - amplitude, 1.0 + amplitude) for i, j in patches])
+    return draws[np.asarray(which).reshape(-1)]

@@ -34,6 +34,7 @@ from . import compat as C
 from . import assembly, loading
 from .elasticity import HyperelasticSolver
 from .errors import InputError, SolveError
+from .materials import bulk_degradation
 from .nucleation import nominal_stresses
 
 IRREVERSIBILITY = ("strict", "threshold")
@@ -101,10 +102,7 @@ class PhaseFieldSolver:
         self.z_u.x.array[:] = 1.0
         p = None
         if formulation == "mixed":
-            g_k = self.z_u ** 2 + eta_kappa
-            if tension_only:
-                g_k = ufl.conditional(ufl.gt(el.p, 0.0), g_k, 1.0)
-            p = el.p / g_k
+            p = el.p / bulk_degradation(self.z_u ** 2 + eta_kappa, el.p, tension_only)
         W = material.degradable_energy(F, p, tension_only=tension_only, ln_floor=ln_floor,
                                        hoop=el.hoop)
         # principal stretches: the in-plane ones and the out-of-plane 1 or λ_θ (a principal
