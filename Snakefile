@@ -1,30 +1,41 @@
 # Confined-layer fracture pipeline. `snakemake -j2` builds every figure of config.yaml;
-# `snakemake -j2 --configfile my-study.yaml` runs a user study. See README.md.
+# `snakemake -j2 --configfile my-study.yaml` runs a user study (only its own studies and
+# figures; the fidelity table and resources of config.yaml are the defaults). See README.md.
 import os
 
+import yaml
 from snakemake.utils import validate
 
 from solver import study as S
 
-configfile: os.path.join(workflow.basedir, "config.yaml")
+with open(os.path.join(workflow.basedir, "config.yaml")) as _f:
+    _DEFAULT = yaml.safe_load(_f)
+if not any(k in config for k in ("jcurves", "phasefield", "figures")):
+    config.update({k: v for k, v in _DEFAULT.items() if k not in config})
+for _k in ("fidelity", "fidelities", "resources"):
+    config.setdefault(_k, _DEFAULT[_k])
 validate(config, "workflow/schemas/config.schema.yaml")
 
-FIDELITY = config["fidelities"][config["fidelity"]]
-CASES, STUDY_CASES = {}, {}
-for _name, _study in config["jcurves"].items():
-    _cases = S.expand(_study, FIDELITY, _name)   # validates every case: bad input stops here
-    STUDY_CASES[_name] = [S.case_path(c) for c in _cases]
-    CASES.update({S.case_path(c): c for c in _cases})
-MESHES = {S.mesh_path(c): c for c in CASES.values()}
+# every case of every study, resolved and validated by the solver: bad input stops here
+RUNS = S.expand_config(config)
+S.check_figures(config)
+JCURVES = {p: c for runs in RUNS["jcurves"].values() for p, c in runs}
+PHASEFIELD = {p: c for runs in RUNS["phasefield"].values() for p, c in runs}
+MESHES = {S.mesh_path(c): c for c in JCURVES.values()}
+PF_MESHES = {S.phasefield_mesh_path(c): c for c in PHASEFIELD.values()}
+FIGURES = config.get("figures") or {}
 
 wildcard_constraints:
     case=r"[^ ]+",
     mesh=r"[^/]+",
+    fig=r"[^/.]+",
 
+include: "workflow/rules/mesh.smk"
 include: "workflow/rules/jcurve.smk"
+include: "workflow/rules/phasefield.smk"
 include: "workflow/rules/figures.smk"
 
 
 rule all:
     input:
-        expand("results/figures/{study}_jcurves.png", study=STUDY_CASES),
+        expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=("png", "pdf", "csv")),

@@ -1,22 +1,191 @@
-# Default study. Every default is stated here; units mm, MPa, N/mm.
-# Issue 2 (core) builds the J-curves behind the paper's Fig. 3(b, c); the other figures come with
-# the pipeline issue.
+# Default study: every figure of Dahal & Kumar (2025) and the failure-mode map.
+#   .venv/bin/snakemake -j2            all figures into results/figures/ (PNG, PDF, CSV)
+#   .venv/bin/snakemake -j2 fig3       only what Fig. 3 needs
+# Units: mm, MPa, N/mm (N for the axisymmetric disc). Every default is stated here or in the
+# solver's case defaults (README: "Case files").
+#
+# Assumptions the paper does not state (README: "Assumed parameters"): μ = 1 MPa and G_c/μ
+# sets G_c; strengths σ_ts = 1 MPa, σ_hs = 2 MPa and ε = 0.02 mm for the cross-crack runs of
+# Figs. 2, 3, 5; the Fig. 1(c) silicone is that of Kamarei et al. (2024) as a neo-Hookean
+# solid; the Fig. 1(e) natural rubber has μ = 0.59 MPa (Gent & Lindley 1959) with assumed
+# G_c, strengths and a 10 mm × 2 mm layer (D/H = 5).
 
-# Fidelity picks mesh and step sizes for every case: smoke (CI, seconds), quick (default),
-# paper (finer tips and λ steps; see benchmarks/README.md for the error and the cost of each).
+# Fidelity picks mesh and step sizes of every case that does not set them itself:
+#   h_tip, num       J-curves: tip element size (mm) and number of λ steps
+#   h_over_eps       phase field: element size on the crack paths / ε
+#   pf_num           phase field: number of λ steps (cut back automatically where cracks grow)
+# smoke: CI, minutes; quick: the default (README: errors and cost); paper: finer.
 fidelity: quick
 fidelities:
-  smoke: {h_tip: 0.005, num: 6}
-  quick: {h_tip: 0.0025, num: 40}
-  paper: {h_tip: 0.00125, num: 80}
+  smoke: {h_tip: 0.005, num: 6, h_over_eps: 0.34, pf_num: 6}
+  quick: {h_tip: 0.0025, num: 40, h_over_eps: 0.33, pf_num: 40}
+  paper: {h_tip: 0.00125, num: 80, h_over_eps: 0.2, pf_num: 120}
 
-# J-curve studies: `base` is a jcurve case (see README: "Case files"), `grid` lists the values
-# of dotted keys to sweep (every combination is one case).
+# Per phase-field job: MPI ranks (counted as cores by the scheduler), the runtime asked of a
+# cluster scheduler (minutes), and the MPI launcher ("srun" on most Slurm clusters).
+resources: {phasefield_ranks: 1, phasefield_minutes: 60, mpirun: mpirun}
+
+# J-curve studies: `base` is a jcurve case, `grid` the values of dotted keys to sweep (every
+# combination is one case), `cases` a list of single cases. Identical cases are run once.
 jcurves:
-  fig3:
+  # ν × D/H at D = 10 mm: Figs. 3, 4(a), 5 and the failure-mode map draw from this grid
+  layer:
     base:
+      geometry: {D: 10.0, crack: cross, a: 0.1}
+      material: {law: neo-hookean, mu: 1.0}
+      stretches: {stop: 1.4}
+    grid:
+      material.nu: [0.25, 0.4, 0.45, 0.49, 0.4995]
+      geometry.H: [2.0, 1.0, 0.5]
+  fig3:
+    base: &cross10
       geometry: {D: 10.0, H: 1.0, crack: cross, a: 0.1}
       material: {law: neo-hookean, mu: 1.0}
-      stretches: {stop: 1.3}
+      stretches: {stop: 1.4}
     grid:
       material.nu: [0.25, 0.45, 0.4995]
+  fig4_neo_hookean:
+    base: &nh4995
+      geometry: {D: 10.0, crack: cross, a: 0.1}
+      material: {law: neo-hookean, mu: 1.0, nu: 0.4995}
+      stretches: {stop: 1.4}
+    grid: &aspects
+      geometry.H: [2.0, 1.0, 0.5]
+  fig4_power_law:
+    base:
+      geometry: {D: 10.0, crack: cross, a: 0.1}
+      material: {law: power-law-i1, alpha: 4.0, mu: 1.0, nu: 0.4995}
+      stretches: {stop: 1.4}
+    grid: *aspects
+  fig4_position:
+    base:
+      geometry: {D: 10.0, H: 2.0, a: 0.1}
+      material: {law: neo-hookean, mu: 1.0, nu: 0.4995}
+      stretches: {stop: 1.4}
+    cases:
+      - {geometry.crack: cross}
+      - {geometry.crack: cross-near-plate, geometry.d: 0.1}
+  fig5:
+    base:
+      geometry: {D: 10.0, crack: cross, a: 0.1}
+      material: {law: neo-hookean, mu: 1.0, nu: 0.45}
+      stretches: {stop: 1.4}
+    grid:
+      geometry.H: [1.0, 0.5]
+  # Fig. 6: horizontal-only and vertical-only cracks of length a
+  fig6:
+    base:
+      geometry: {D: 10.0, H: 1.0}
+      material: {law: neo-hookean, mu: 1.0, nu: 0.4995}
+      stretches: {stop: 1.1}
+    grid:
+      geometry.crack: [horizontal, vertical]
+      geometry.a: [0.05, 0.1, 0.15, 0.2, 0.3]
+
+# Phase-field studies (cases of `solver phasefield`). A run stops once an arm has grown by
+# stop.arm_growth (what its figure needs) or at solver.time_limit seconds (recorded).
+phasefield:
+  fig3:
+    base: &pf
+      geometry: {D: 10.0, H: 1.0, crack: cross, a: 0.1}
+      material: {law: neo-hookean, mu: 1.0}
+      fracture: {Gc: 0.1, sigma_ts: 1.0, sigma_hs: 2.0, eps: 0.02}
+      stop: {arm_growth: 0.1}
+      solver: {time_limit: 900}
+      output: {fields: true, picture: true}
+    cases:
+      - {material.nu: 0.25, stretches.stop: 1.4}
+      - {material.nu: 0.45, stretches.stop: 1.25}
+      - {material.nu: 0.4995, stretches.stop: 1.06}
+  # Fig. 2(b): the cross crack at ν = 0.4995 (the same case as in fig3: run once)
+  fig2_cross:
+    base:
+      <<: *pf
+      material: {law: neo-hookean, mu: 1.0, nu: 0.4995}
+      stretches: {stop: 1.06}
+  # Fig. 2(c, d): horizontal-only and vertical-only initial cracks, run on past the peak force
+  fig2:
+    base:
+      <<: *pf
+      material: {law: neo-hookean, mu: 1.0, nu: 0.4995}
+      stretches: {stop: 1.1}
+      stop: {arm_growth: 0.4}
+    grid:
+      geometry.crack: [horizontal, vertical]
+  # Fig. 5: ν = 0.45, D/H = 10 and 20, G_c/μ = 0.01, 0.1, 1 mm
+  fig5:
+    base:
+      <<: *pf
+      material: {law: neo-hookean, mu: 1.0, nu: 0.45}
+    grid:
+      geometry.H: [1.0, 0.5]
+    cases:
+      - {fracture.Gc: 0.01, stretches.stop: 1.1}
+      - {fracture.Gc: 0.1, stretches.stop: 1.25}
+      - {fracture.Gc: 1.0, stretches.stop: 1.5}
+  # Fig. 1(c): silicone poker chip, no pre-crack, axisymmetric disc: a penny-shaped crack
+  fig1c:
+    base:
+      kinematics: axisymmetric
+      geometry: {crack: none, D: 25.0, H: 0.625, refine: [[0.0, 0.0, 4.0, 0.0]]}
+      material: {law: neo-hookean, mu: 0.050490, nu: 0.4995}
+      fracture: {Gc: 0.075, sigma_ts: 0.24, sigma_hs: null, sigma_cs: 0.3086, eps: 0.02}
+      stretches: {stop: 1.05}
+      stop: {arm_growth: 1.5}
+      solver: {time_limit: 900}
+  # Fig. 1(e): natural rubber, D/H = 5, no pre-crack, plane strain; cracks may nucleate on
+  # the axis or along the plates (both refined)
+  fig1e:
+    base:
+      geometry: {crack: none, D: 10.0, H: 2.0,
+                 refine: [[0.0, 0.0, 0.0, 0.96], [0.0, 0.96, 4.0, 0.96], [0.0, 0.0, 2.0, 0.0]]}
+      material: {law: neo-hookean, mu: 0.59, nu: 0.4995}
+      fracture: {Gc: 0.2, sigma_ts: 1.0, sigma_hs: 2.0, eps: 0.02}
+      stretches: {stop: 1.2}
+      stop: {arm_growth: 0.4}
+      solver: {time_limit: 900}
+
+# Figures: a row of panels each. Panel kinds (README: "Figures"): G (G^H, G^V vs λ), ratio
+# (G^H/G^V vs λ), ratio_vs_a, modemap, contours (phase field z), force, prediction.
+figures:
+  fig1:
+    title: "Nucleation without pre-crack: (a) silicone disc (axisymmetric), (b) natural rubber, D/H = 5"
+    panels:
+      - {kind: contours, phasefield: fig1c}
+      - {kind: contours, phasefield: fig1e}
+      - {kind: force, phasefield: [fig1c]}
+  fig2:
+    title: "Cross crack (ν = 0.4995, D/H = 10) and horizontal vs vertical initial cracks"
+    panels:
+      - {kind: contours, phasefield: fig2_cross, deformed: true}
+      - {kind: contours, phasefield: fig2}
+      - {kind: force, phasefield: fig2}
+  fig3:
+    title: "Influence of ν (D/H = 10, G_c/μ = 0.1 mm)"
+    panels:
+      - {kind: contours, phasefield: fig3}
+      - {kind: G, jcurves: fig3, Gc: [0.1]}
+      - {kind: ratio, jcurves: fig3}
+  fig4:
+    title: "Influence of D/H, of the material law and of the crack position (ν = 0.4995)"
+    panels:
+      - {kind: ratio, jcurves: fig4_neo_hookean}
+      - {kind: ratio, jcurves: fig4_power_law}
+      - {kind: ratio, jcurves: fig4_position}
+  fig5:
+    title: "Influence of G_c/μ (ν = 0.45; D/H = 10 and 20)"
+    panels:
+      - {kind: ratio, jcurves: fig5}
+      - {kind: contours, phasefield: fig5}
+  fig6:
+    title: "Horizontal-only vs vertical-only crack of length a (D/H = 10, ν = 0.4995)"
+    panels:
+      - {kind: ratio_vs_a, jcurves: fig6, stretches: [1.02, 1.05, 1.1]}
+  modemap:
+    title: "Failure-mode map from the J-curves (cross crack, a = 0.1 mm, D = 10 mm)"
+    panels:
+      - {kind: modemap, jcurves: layer, Gc_over_mu: [0.01, 0.1, 1.0]}
+  prediction:
+    title: "J-curve prediction against the phase-field outcome"
+    panels:
+      - {kind: prediction, jcurves: layer, phasefield: [fig3, fig5]}

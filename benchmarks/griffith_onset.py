@@ -8,7 +8,7 @@ in steps of 0.01 G_c from 0.9 G_c; under dead load the crack runs through the st
 step past its onset, so the onset lies between the last converged step and the step that does
 not converge. Writes benchmarks/results/griffith_onset.csv.
 
-    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/griffith_onset.py [eps ...]
+    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/griffith_onset.py [eps ...] [--ell L] [--eta E]
 """
 
 import csv
@@ -33,12 +33,12 @@ from solver.phasefield import PhaseFieldSolver  # noqa: E402
 A, GC, WIDTH = 1.0, 1e-3, 8.0
 
 
-def onset(eps, tmp, eta=1e-2):
+def onset(eps, tmp, eta=1e-2, ell=5.0):
     """(last G/G_c reached without the crack running, first G/G_c at which it ran, min z before,
-    wall time s)."""
+    wall time s); ell is the material length 3G_cE/(8σ_ts²) in units of ε."""
     h = eps / 5
     mat = NeoHookean(mu=1.0, nu=0.3)
-    sts = np.sqrt(3 * GC * mat.youngs_modulus / (8 * 5 * eps))
+    sts = np.sqrt(3 * GC * mat.youngs_modulus / (8 * ell * eps))
     geom, dom = layer_domain(tmp, D=WIDTH, H=WIDTH, crack="horizontal", a=A, h_tip=h, h_max=0.5,
                              r_tip=0.2, refine_paths=((A, 0, A + 0.6, 0, h),))
     nuc = DruckerPragerNucleation(mat, Strength.from_values(sts, sigma_hs=1.5 * sts), GC, eps, h)
@@ -65,15 +65,22 @@ def onset(eps, tmp, eta=1e-2):
 
 
 def main():
-    eps_list = [float(e) for e in sys.argv[1:]] or [0.1, 0.05, 0.025]
+    import argparse
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("eps", type=float, nargs="*", default=[0.1, 0.05, 0.025])
+    ap.add_argument("--ell", type=float, default=5.0, help="material length / ε (default 5)")
+    ap.add_argument("--eta", type=float, default=1e-2, help="residual stiffness η (default 0.01)")
+    ap.add_argument("--out", default="griffith_onset.csv", help="file in benchmarks/results/")
+    args = ap.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        for eps in eps_list:
-            last, ran, zmin, wall = onset(eps, Path(tmp) / f"e{eps}")
-            rows.append({"eps": eps, "eps_over_a": eps / A, "h": eps / 5, "G_last_converged": last,
+        for eps in args.eps:
+            last, ran, zmin, wall = onset(eps, Path(tmp) / f"e{eps}", args.eta, args.ell)
+            rows.append({"eps": eps, "eps_over_a": eps / A, "ell_over_eps": args.ell,
+                         "eta": args.eta, "h": eps / 5, "G_last_converged": last,
                          "G_ran": ran, "min_z_before": zmin, "wall_time_s": round(wall, 1)})
             print(rows[-1], flush=True)
-    out = ROOT / "benchmarks" / "results" / "griffith_onset.csv"
+    out = ROOT / "benchmarks" / "results" / args.out
     with open(out, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()

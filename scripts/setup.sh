@@ -69,9 +69,11 @@ PYEOF
 
 say "pip install -e . (the solver package, editable, no dependencies)"
 $PY -m pip install -q --no-deps --no-build-isolation -e .
-# Snakemake 9's config validation needs jsonschema >= 4.18 (Debian 12 ships 4.10): pure Python
-say "pip install 'snakemake>=9,<10' 'jsonschema>=4.18' (Debian's $KEEP pinned)"
-$PY -m pip install -q -c "$constraints" "snakemake>=9,<10" "jsonschema>=4.18"
+# Snakemake 9's config validation needs jsonschema >= 4.18 (Debian 12 ships 4.10): pure Python.
+# The Slurm executor plugin (profiles/slurm): its newest releases want numpy >= 2.4, so the
+# constraints make pip pick the newest release that works with Debian's numpy and pandas.
+say "pip install 'snakemake>=9,<10' 'jsonschema>=4.18' snakemake-executor-plugin-slurm (Debian's $KEEP pinned)"
+$PY -m pip install -q -c "$constraints" "snakemake>=9,<10" "jsonschema>=4.18" snakemake-executor-plugin-slurm
 
 # Debian's compiled stack must still be the one imported (Debian keeps petsc4py under /usr/lib/petsc)
 $PY -c "

@@ -30,6 +30,9 @@ SHORT = {"geometry": {"crack": "cross", "a": 0.1, "D": 4.0, "H": 1.0},
     ({"fracture": {"sigma_hs_scatter": {"size": 0.1}}}, "fracture.sigma_hs_scatter"),
     ({"kinematics": "axisymmetric"}, "geometry.crack"),        # the cross's V arm is on the axis
     ({"solver": {"tol_z": -1e-4}}, "solver.tol_z"),
+    ({"solver": {"time_limit": 0}}, "solver.time_limit"),
+    ({"geometry": {"precrack": "slit"}}, "geometry.precrack"),
+    ({"geometry": {"precrack": "band", "crack": "cross-near-plate", "d": 0.3}}, "geometry.precrack"),
 ])
 def test_bad_phasefield_input(change, key):
     case = {**SHORT, **{k: {**SHORT.get(k, {}), **v} if isinstance(v, dict) else v
@@ -50,6 +53,17 @@ def test_short_run_writes_history_fields_and_picture(tmp_path):
     assert saved["nucleation"]["delta"] > 0 and saved["irreversibility"] == "strict"
     for name in ("fields.xdmf", "z.png"):
         assert (tmp_path / "out" / name).stat().st_size > 1000
+
+
+def test_time_limit_ends_the_run_with_its_status_and_rows(tmp_path):
+    """A run past solver.time_limit stops between passes: status "timeout", rows kept."""
+    case = {**SHORT, "stretches": {"values": [1.005, 1.01, 1.015, 1.02]},
+            "solver": {"time_limit": 1e-3}, "output": {"fields": False, "picture": False}}
+    side = run_phasefield(case, tmp_path / "pf", progress=None)
+    assert side["status"] == "timeout"
+    assert "wall-time limit of 0.001 s (solver.time_limit) reached after λ = 1" in side["stopped"]
+    hist = pd.read_csv(tmp_path / "pf" / "history.csv")
+    assert len(hist) < 4 and json.loads((tmp_path / "pf" / "phasefield.json").read_text())["status"] == "timeout"
 
 
 def test_killed_run_resumes_from_its_checkpoint(tmp_path):
@@ -167,3 +181,31 @@ def test_axisymmetric_poker_chip_nucleates_at_the_centre_later(tmp_path):
     Ea = E * (1 + 2 * S ** 2)
     Ea = Ea / (1 + Ea / K)
     assert df.force.iloc[0] == pytest.approx(np.pi * R ** 2 * Ea * 0.01, rel=0.15)
+
+
+def test_band_precrack_is_a_held_z0_band_that_softens_like_the_cut(tmp_path):
+    """precrack: band: the uncut mesh with z = 0 within h of the arms (AT1 profile beyond),
+    never healed; with a small residual bulk stiffness (η_κ = 1e-5) the layer is about as soft
+    as with the geometric cut (measured −9.6 % at λ = 1.005: the band is the wider crack).
+    With the default η_κ = η = 0.01 the broken band keeps a bulk modulus η_κ κ ≈ 10 μ at
+    ν = 0.4995 and the layer is 44 % stiffer (README: "Known limitations")."""
+    case = {"geometry": {"crack": "cross", "a": 0.1, "D": 10.0, "H": 1.0},
+            "material": {"nu": 0.4995},
+            "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "eps": 0.02, "h_over_eps": 0.33,
+                         "eta_kappa": 1e-5},
+            "stretches": {"values": [1.005]}, "output": {"fields": False, "picture": False}}
+    force = {}
+    for pre in ("geometric", "band"):
+        case["geometry"]["precrack"] = pre
+        side = run_phasefield(case, tmp_path / pre, progress=None)
+        assert side["status"] == "ok", side["stopped"]
+        hist = pd.read_csv(tmp_path / pre / "history.csv")
+        force[pre] = hist.force.iloc[-1]
+        if pre == "band":
+            snap = np.load(tmp_path / pre / "snapshot.npz")
+            X, z = snap["X"], snap["z"]
+            on_arms = ((X[:, 1] < 1e-9) & (X[:, 0] <= 0.1)) | ((X[:, 0] < 1e-9) & (X[:, 1] <= 0.1))
+            assert z[on_arms].max() < 1e-12               # the band is broken and stays so
+            assert z[np.linalg.norm(X, axis=1) > 0.2].min() > 0.99
+            assert hist.growth_H.iloc[-1] == 0 and hist.growth_V.iloc[-1] == 0
+    assert force["band"] == pytest.approx(force["geometric"], rel=0.12)

@@ -4,6 +4,7 @@
 parameter, the bad value and the allowed range, so that the CLI can print it as it is.
 `SolveError` is raised when a nonlinear solve fails for good (after cut-backs); it carries the
 reason and the last converged load so that callers can record the failure as data.
+`TimeLimit` (a SolveError) is raised when a run's wall-time limit is reached.
 """
 
 
@@ -21,3 +22,7 @@ class SolveError(RuntimeError):
     def __init__(self, reason, last_load=None):
         self.reason, self.last_load = reason, last_load
         super().__init__(f"solve failed: {reason} (last converged load: {last_load})")
+
+
+class TimeLimit(SolveError):
+    """The run's wall-time limit was reached; not retried with a smaller step."""

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import SolveError
+from .errors import SolveError, TimeLimit
 
 log = logging.getLogger(__name__)
 
@@ -25,14 +25,15 @@ class StepStats:
 
 
 def ramp(stepper, targets, on_target=None, max_cutbacks=8, max_step=None, min_step=1e-5,
-         easy=4):
+         easy=4, deadline=None):
     """Solve at each load in `targets` in turn.
 
     A failed step is halved up to `max_cutbacks` times in a row and never below `min_step`
     (a stalling solve is a failure, not a crawl); then SolveError is raised with the reason and
     the last converged load. After a step that took <= `easy` iterations the next one may be
     twice as long. `max_step` caps the substep (load units). `on_target(t, StepStats)` is
-    called after each target is reached."""
+    called after each target is reached. `deadline` (time.perf_counter() value): past it,
+    TimeLimit is raised before the next attempt (a stepper may raise it inside a solve too)."""
     step = None
     for target in targets:
         t_start, cut, effort = time.perf_counter(), 0, 0
@@ -42,9 +43,13 @@ def ramp(stepper, targets, on_target=None, max_cutbacks=8, max_step=None, min_st
             if max_step:
                 size = min(size, max_step)
             for attempt in range(max_cutbacks + 1):
+                if deadline is not None and time.perf_counter() > deadline:
+                    raise TimeLimit("wall-time limit reached", stepper.current_load)
                 try:
                     effort += stepper.solve(stepper.current_load + np.sign(remaining) * size)
                     break
+                except TimeLimit:
+                    raise
                 except SolveError as err:
                     if attempt == 0:
                         first = err.reason

@@ -28,7 +28,7 @@ from . import compat as C
 from . import config as cfgmod
 from .checkpoint import Checkpoint
 from .domain import Domain
-from .errors import InputError, SolveError
+from .errors import InputError, SolveError, TimeLimit
 from .geometry import build_mesh
 from .layer import force_factor, layer_conditions
 from .nucleation import DruckerPragerNucleation, Strength, patch_factors
@@ -37,7 +37,8 @@ from .phasefield import BROKEN, PhaseFieldSolver, check_options
 from .provenance import versions
 
 PHASEFIELD_DEFAULTS = {
-    "geometry": dict(cfgmod.JCURVE_DEFAULTS["geometry"], path_length=None, refine=None),
+    "geometry": dict(cfgmod.JCURVE_DEFAULTS["geometry"], path_length=None, refine=None,
+                     precrack="geometric"),
     "material": dict(cfgmod.JCURVE_DEFAULTS["material"]),
     "formulation": "mixed",
     "kinematics": "plane-strain",
@@ -47,10 +48,15 @@ PHASEFIELD_DEFAULTS = {
     "stretches": {"stop": 1.2, "num": 40, "values": None},
     "stop": {"arm_growth": None},
     "solver": {"tol_z": 1e-4, "max_passes": 200, "acceleration": "anderson", "max_cutbacks": 8,
-               "switch": "lagged", "max_newton": 50},
+               "switch": "lagged", "max_newton": 50, "time_limit": None},
     "output": {"fields": True, "picture": True},
 }
 KINEMATICS = ("plane-strain", "axisymmetric")
+# geometric: the crack is a cut of the mesh (a released symmetry line in the quarter model);
+# band: an uncut mesh with the crack as an initial phase field z = 0 on the crack line (the
+# optimal AT1 profile 1 − (1 − d/2ε)² around it), held by irreversibility
+PRECRACKS = ("geometric", "band")
+BAND_CRACKS = ("cross", "horizontal", "vertical")
 COLUMNS = ["stretch", "force", "elastic_energy", "dissipated_energy", "extent_x", "extent_y",
            "growth_H", "growth_V", "leading_arm", "min_z", "min_z_x", "min_z_y", "passes", "cutbacks", "wall_time"]
 
@@ -75,6 +81,7 @@ def resolve_phasefield(given):
             raise InputError("fracture.sigma_hs_scatter.seed", sc["seed"], "an integer")
     for key in ("max_passes", "max_newton", "max_cutbacks"):
         cfgmod.check_number(cfg, f"solver.{key}", positive=True, integer=True)
+    cfgmod.check_number(cfg, "solver.time_limit", positive=True, optional=True)
     if fr["h_over_eps"] > 0.34:
         raise InputError("fracture.h_over_eps", fr["h_over_eps"], "the element size on the crack paths "
                          "must resolve ε: h/ε <= 1/3 (1/5 recommended)")
@@ -92,6 +99,11 @@ def resolve_phasefield(given):
         if not (isinstance(seg, (list, tuple)) and len(seg) == 4
                 and all(isinstance(v, (int, float)) for v in seg)):
             raise InputError("geometry.refine", seg, "segments [x0, y0, x1, y1] in mm")
+    if g["precrack"] not in PRECRACKS:
+        raise InputError("geometry.precrack", g["precrack"], f"one of {', '.join(PRECRACKS)}")
+    if g["precrack"] == "band" and g["crack"] not in BAND_CRACKS:
+        raise InputError("geometry.precrack", "band", f"an initial z = 0 band is for the "
+                         f"quarter-model cracks {', '.join(BAND_CRACKS)}, not {g['crack']!r}")
     if g["crack"] == "none" and not g["refine"]:
         raise InputError("geometry.refine", None, "a layer without pre-crack needs the segments "
                          "where cracks may nucleate, [[x0, y0, x1, y1], ...] in mm, refined to h")
@@ -102,6 +114,7 @@ def resolve_phasefield(given):
     jc = copy.deepcopy(jc)
     jc["geometry"].pop("path_length")
     jc["geometry"].pop("refine")
+    jc["geometry"].pop("precrack")
     jc["geometry"]["h_tip"] = fr["h_over_eps"] * fr["eps"]
     cfgmod.resolve_jcurve(jc, check_j=False)     # geometry, material and λ checks
     check_options(acceleration=cfg["solver"]["acceleration"], switch=cfg["solver"]["switch"],
@@ -111,8 +124,16 @@ def resolve_phasefield(given):
     return cfg
 
 
+def crack_segments(cfg):
+    """The pre-crack arms [(x0, y0, x1, y1)] of the quarter model, mm (crossing point at 0)."""
+    g = cfg["geometry"]
+    return {"cross": [(0.0, 0.0, g["a"], 0.0), (0.0, 0.0, 0.0, g["a"])],
+            "horizontal": [(0.0, 0.0, g["a"], 0.0)], "vertical": [(0.0, 0.0, 0.0, g["a"])]}.get(g["crack"], [])
+
+
 def layer_geometry(cfg):
-    """The layer geometry refined to h = (h/ε)·ε along both possible growth paths."""
+    """The layer geometry refined to h = (h/ε)·ε along both possible growth paths (and, for a
+    band pre-crack, along the uncut crack lines too)."""
     from .geometry import LayerGeometry
 
     g = dict(cfg["geometry"])
@@ -120,6 +141,7 @@ def layer_geometry(cfg):
     h = fr["h_over_eps"] * fr["eps"]
     L = g.pop("path_length") or 2.0 * g["a"]
     extra = g.pop("refine") or ()
+    band = g.pop("precrack") == "band"
     base = LayerGeometry(**{**g, "h_tip": h})
     paths = []
     for tip in base.tips():
@@ -130,6 +152,9 @@ def layer_geometry(cfg):
         y1 = min(max(y + L * ty, ymin + h), ymax - h)
         paths.append((x, y, x1, y1, h))
     paths += [(*map(float, seg), h) for seg in extra]
+    if band:
+        paths = [(*seg, h) for seg in crack_segments(cfg)] + paths
+        g["crack"] = "none"
     return LayerGeometry(**{**g, "h_tip": h, "refine_paths": tuple(paths)})
 
 
@@ -193,12 +218,23 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
                               max_passes=sc["max_passes"], acceleration=sc["acceleration"],
                               switch=sc["switch"], volumetric=fr["volumetric"], origin=origin,
                               max_iterations=sc["max_newton"], axisymmetric=axisymmetric)
+        if sc["time_limit"] is not None:
+            pf.deadline = t_start + sc["time_limit"]
         rows, status, why, failed_step = [], "ok", "reached the last stretch", None
         if resumed is not None:
             rows, load, arrays = resumed
             pf.restore(load, **arrays)
             if progress and comm.rank == 0:
                 progress(f"resuming from the checkpoint at λ = {1.0 + load:.4f} ({len(rows)} steps done)")
+        crack_a = 0.0 if cfg["geometry"]["crack"] == "none" else cfg["geometry"]["a"]
+        if cfg["geometry"]["precrack"] == "band":
+            # growth is measured from the band's own broken extent (its core reaches a + h)
+            band = pf.crack_band(crack_segments(cfg))
+            if resumed is None:
+                pf.set_z(band)
+            ex0, ey0 = pf.broken_extent(z=band)
+            g0 = cfg["geometry"]["crack"]
+            crack_a = (ex0 if g0 != "vertical" else 0.0, ey0 if g0 != "horizontal" else 0.0)
         stop_growth = cfg["stop"]["arm_growth"]
 
         class Done(Exception):
@@ -206,7 +242,7 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
 
         def record(t, st):
             ex, ey = pf.broken_extent()
-            gh, gv, lead = arm_growth(geom, ex, ey)
+            gh, gv, lead = arm_growth(crack_a, ex, ey)
             e = pf.energies()
             row = {"stretch": 1.0 + t, "force": factor * pf.elastic.reaction("top", 1),
                    "elastic_energy": e["elastic"], "dissipated_energy": e["dissipated"],
@@ -230,10 +266,14 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
             pf.ramp(todo, record, max_cutbacks=sc["max_cutbacks"])
         except Done:
             why = f"an arm grew by {stop_growth:g} mm"
+        except TimeLimit:
+            status = "timeout"
+            why = (f"wall-time limit of {sc['time_limit']:g} s (solver.time_limit) reached after "
+                   f"λ = {1.0 + pf.current_load:.5g}")
         except SolveError as err:
             status, why = "failed", err.reason
             if pf.failed_extent is not None:
-                gh, gv, lead = arm_growth(geom, *pf.failed_extent)
+                gh, gv, lead = arm_growth(crack_a, *pf.failed_extent)
                 failed_step = {"stretch": 1.0 + pf.current_load, "growth_H": gh, "growth_V": gv,
                                "running_arm": lead}
                 if lead != "none":
@@ -243,8 +283,11 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
             u = pf.elastic.displacement()
             u.name = "u"
             C.write_function_xdmf(work / "fields.xdmf", domain.mesh, [pf.z, u])
-        if cfg["output"]["picture"] and comm.size == 1:
-            picture(pf, work / "z.png", rows[-1]["stretch"] if rows else 1.0)
+        if comm.size == 1:   # the figures' contour panels draw this (serial runs only)
+            snap = snapshot(pf)
+            np.savez_compressed(work / "snapshot.npz", **snap)
+            if cfg["output"]["picture"]:
+                picture(snap, work / "z.png", rows[-1]["stretch"] if rows else 1.0)
         sidecar = {"kind": "phasefield", "status": status, "stopped": why,
                    "resumed_from": None if resumed is None else 1.0 + resumed[1],
                    "last_stretch": rows[-1]["stretch"] if rows else 1.0,
@@ -266,45 +309,72 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
     return sidecar
 
 
-def arm_growth(geom, extent_x, extent_y):
+def record_invalid(case, out_dir, reason):
+    """Write the result of a case that could not run (status "invalid", the reason, no rows),
+    so that a workflow completes and its figures say what failed."""
+    from pathlib import Path
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    write_table(out_dir / "history.csv", COLUMNS, [])
+    write_json(out_dir / "phasefield.json", {
+        "kind": "phasefield", "status": "invalid", "stopped": reason, "last_stretch": 1.0,
+        "first_growth": None, "parameters": case, "columns": COLUMNS, "versions": versions()})
+
+
+def arm_growth(a, extent_x, extent_y):
     """(growth of the H arm, growth of the V arm, leading arm "H" | "V" | "both" | "none"), mm:
-    how far the broken zone reaches beyond the pre-crack tips (arm length a; 0 without
-    pre-crack, where it is the extent of a nucleated crack)."""
-    a = 0.0 if geom.crack == "none" else geom.a
-    gh = max(0.0, extent_x - a) if extent_x > 0 else 0.0
-    gv = max(0.0, extent_y - a) if extent_y > 0 else 0.0
+    how far the broken zone reaches beyond the pre-crack tips (arm length a, mm, or a pair
+    (a_H, a_V); 0 without pre-crack, where it is the extent of a nucleated crack)."""
+    a_h, a_v = a if isinstance(a, tuple) else (a, a)
+    gh = max(0.0, extent_x - a_h) if extent_x > 0 else 0.0
+    gv = max(0.0, extent_y - a_v) if extent_y > 0 else 0.0
     lead = "none" if max(gh, gv) == 0 else ("H" if gh > gv else "V" if gv > gh else "both")
     return gh, gv, lead
 
 
-def picture(pf, path, stretch):
+def snapshot(pf):
+    """z and u at the P1 nodes of a serial run: {X (n, 2) mm, u (n, 2) mm, z (n,), tri (m, 3)}."""
+    V = pf.Vz
+    n_cells = V.mesh.topology.index_map(2).size_local
+    tri = np.array([V.dofmap.cell_dofs(c) for c in range(n_cells)])
+    V1 = C.functionspace(V.mesh, "Lagrange", 1, (2,))
+    u1 = fem.Function(V1)
+    u1.interpolate(pf.elastic.displacement())
+    return {"X": V.tabulate_dof_coordinates()[:, :2], "u": u1.x.array.reshape(-1, 2).copy(),
+            "z": pf.z.x.array.copy(), "tri": tri}
+
+
+def draw_z(ax, snap, deformed=False):
+    """z of a snapshot on ax, on the reference or the deformed configuration; returns the
+    mappable. Broken cells (z < 0.05 at all vertices) carry no stress and their deformed
+    shape means nothing (with a tiny η it can be anything): deformed, they are holes."""
+    from matplotlib.tri import Triangulation
+
+    X, z, tri = snap["X"], snap["z"], snap["tri"]
+    xy = X + snap["u"] if deformed else X
+    T = Triangulation(xy[:, 0], xy[:, 1], tri)
+    if deformed:
+        T.set_mask((z[tri] < BROKEN).all(axis=1))
+    ax.set_aspect("equal")
+    return ax.tripcolor(T, z, cmap="inferno", vmin=0, vmax=1, shading="gouraud")
+
+
+def picture(snap, path, stretch):
     """z on the reference (left) and deformed (right) configuration, near the crack."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.tri import Triangulation
 
-    V = pf.Vz
-    n_cells = V.mesh.topology.index_map(2).size_local
-    tri = np.array([V.dofmap.cell_dofs(c) for c in range(n_cells)])
-    X = V.tabulate_dof_coordinates()[:, :2]
-    V1 = C.functionspace(V.mesh, "Lagrange", 1, (2,))
-    u1 = fem.Function(V1)
-    u1.interpolate(pf.elastic.displacement())
-    u = u1.x.array.reshape(-1, 2)
-    z = pf.z.x.array
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
-    # broken cells (z < 0.05 at all vertices) carry no stress and their deformed shape means
-    # nothing (with a tiny η it can be anything): the deformed panel shows them as holes
+    X, z, tri = snap["X"], snap["z"], snap["tri"]
     broken = (z[tri] < BROKEN).all(axis=1)
-    for ax, xy, title in ((axes[0], X, "reference"), (axes[1], X + u, f"deformed, λ = {stretch:.3f}")):
-        T = Triangulation(xy[:, 0], xy[:, 1], tri)
-        if xy is not X:
-            T.set_mask(broken)
-            xy = xy[np.unique(tri[~broken])] if (~broken).any() else xy
-        m = ax.tripcolor(T, z, cmap="inferno", vmin=0, vmax=1, shading="gouraud")
-        ax.set_aspect("equal")
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    for ax, deformed, title in ((axes[0], False, "reference"), (axes[1], True, f"deformed, λ = {stretch:.3f}")):
+        m = draw_z(ax, snap, deformed)
+        xy = X + snap["u"] if deformed else X
+        if deformed and (~broken).any():
+            xy = xy[np.unique(tri[~broken])]
         ax.set_title(title)
         ax.set_xlabel("x (mm)")
         ax.set_ylabel("y (mm)")

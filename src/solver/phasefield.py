@@ -33,7 +33,7 @@ import dolfinx.fem.petsc as fpetsc
 from . import compat as C
 from . import assembly, loading
 from .elasticity import HyperelasticSolver
-from .errors import InputError, SolveError
+from .errors import InputError, SolveError, TimeLimit
 from .materials import bulk_degradation
 from .nucleation import nominal_stresses
 
@@ -72,6 +72,7 @@ class PhaseFieldSolver:
         eta_kappa = eta if eta_kappa is None else eta_kappa
         self.domain, self.material, self.nuc = domain, material, nucleation
         self.irreversibility, self.tol_z, self.max_passes = irreversibility, tol_z, max_passes
+        self.deadline = None     # time.perf_counter() past which a solve raises TimeLimit
         self.max_growth = max_growth
         self.max_z_halvings = int(max_z_halvings)
         self.origin = tuple(origin)       # crossing point of the arms, for the broken extents
@@ -218,6 +219,9 @@ class PhaseFieldSolver:
         accel = Anderson(self.anderson_depth, self.comm) if self.acceleration == "anderson" else None
         n = self.n_owned
         for k in range(1, self.max_passes + 1):
+            if self.deadline is not None and time.perf_counter() > self.deadline:
+                raise TimeLimit(f"wall-time limit reached in pass {k} of the step to λ−1 = {t:.5g}",
+                                self.current_load)
             self.stats["u_newton"] += self._solve_u(t, accel)
             z_old = self.z.x.array.copy()
             self._solve_z()
@@ -280,7 +284,29 @@ class PhaseFieldSolver:
         return k
 
     def ramp(self, targets, on_target=None, **options):
-        return loading.ramp(self, targets, on_target, **options)
+        return loading.ramp(self, targets, on_target, deadline=self.deadline, **options)
+
+    def crack_band(self, segments, core=None):
+        """Initial crack as a phase field (array of z at the dofs) around the segments
+        [(x0, y0, x1, y1)] (mm): z = 0 within `core` of them (default: the element size h of
+        δ^ε, so that the first element row is broken, not just the line), then the optimal AT1
+        profile 1 − (1 − d'/2ε)² over d' = d − core < 2ε."""
+        X, eps = self.coords, self.nuc.eps
+        core = self.nuc.h if core is None else core
+        d = np.full(len(X), np.inf)
+        for x0, y0, x1, y1 in segments:
+            p0, v = np.array([x0, y0]), np.array([x1 - x0, y1 - y0])
+            s = np.clip(((X - p0) @ v) / max(v @ v, 1e-30), 0.0, 1.0)
+            d = np.minimum(d, np.linalg.norm(X - p0 - s[:, None] * v, axis=1))
+        d = np.clip(d - core * (1.0 + 1e-9), 0.0, 2.0 * eps)
+        return 1.0 - (1.0 - d / (2.0 * eps)) ** 2
+
+    def set_z(self, z):
+        """Start from the phase field z (dof array), held by irreversibility from here on."""
+        self.z.x.array[:] = np.minimum(self.z.x.array, z)
+        self.z.x.scatter_forward()
+        self.z_u.x.array[:] = self.z.x.array
+        self.z_step = self.z.x.array.copy()
 
     # ---------------------------------------------------------------- checkpoint
     def state(self):
@@ -306,11 +332,11 @@ class PhaseFieldSolver:
         return {k: self.comm.allreduce(fem.assemble_scalar(f), op=MPI.SUM)
                 for k, f in self.energy_forms.items()}
 
-    def broken_extent(self, origin=None):
+    def broken_extent(self, origin=None, z=None):
         """(extent along x, extent along y) of the broken zone z < 0.05 from `origin` (default:
-        the solver's), mm (0 when nothing is broken)."""
+        the solver's), mm (0 when nothing is broken), of the current z or of the dof array z."""
         origin = self.origin if origin is None else origin
-        zb = self.z.x.array[: self.n_owned] < BROKEN
+        zb = (self.z.x.array if z is None else z)[: self.n_owned] < BROKEN
         d = np.abs(self.coords[: self.n_owned][zb] - np.asarray(origin)[None, :])
         ex = float(d[:, 0].max()) if d.size else 0.0
         ey = float(d[:, 1].max()) if d.size else 0.0

@@ -1,13 +1,34 @@
-rule jcurve_figure:
-    input: lambda w: [f"results/runs/jcurve/{p}/jcurve.csv" for p in STUDY_CASES[w.study]]
+def figure_runs(fig):
+    """[(panel index, kind, study, case path)] of every run a figure draws."""
+    out = []
+    for i, panel in enumerate(FIGURES[fig]["panels"]):
+        for kind in ("jcurves", "phasefield"):
+            names = panel.get(kind) or []
+            for name in [names] if isinstance(names, str) else names:
+                out += [(i, kind, name, p) for p, _ in RUNS[kind][name]]
+    return out
+
+
+def run_file(kind, path):
+    return (f"results/runs/jcurve/{path}/jcurve.csv" if kind == "jcurves"
+            else f"results/runs/phasefield/{path}/history.csv")
+
+
+rule figure:
+    input: lambda w: sorted({run_file(k, p) for _, k, _, p in figure_runs(w.fig)})
     output:
-        png="results/figures/{study}_jcurves.png",
-        pdf="results/figures/{study}_jcurves.pdf",
-        csv="results/figures/{study}_jcurves.csv",
-    params: cases=lambda w: STUDY_CASES[w.study]
-    log: "results/logs/figures/{study}_jcurves.log"
-    script: "../scripts/jcurve_figure.py"
+        png=report("results/figures/{fig}.png", caption="../report/figure.rst", category="Figures"),
+        pdf="results/figures/{fig}.pdf",
+        csv="results/figures/{fig}.csv",
+    params:
+        spec=lambda w: FIGURES[w.fig],
+        runs=lambda w: [(i, k, p, run_file(k, p)) for i, k, _, p in figure_runs(w.fig)],
+    log: "results/logs/figures/{fig}.log"
+    script: "../scripts/figure.py"
 
 
-rule fig3:
-    input: rules.jcurve_figure.output.png.format(study="fig3")
+# one target per figure: `snakemake -j2 fig3` builds only what Fig. 3 needs
+for _fig in FIGURES:
+    rule:
+        name: _fig
+        input: expand("results/figures/{fig}.{ext}", fig=_fig, ext=("png", "pdf", "csv"))

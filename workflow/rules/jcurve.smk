@@ -1,16 +1,9 @@
-rule mesh:
-    output: "results/meshes/{mesh}.msh"
-    params: case=lambda w: MESHES[w.mesh]
-    log: "results/logs/mesh/{mesh}.log"
-    script: "../scripts/mesh.py"
-
-
 rule jcurve:
-    input: mesh=lambda w: f"results/meshes/{S.mesh_path(CASES[w.case])}.msh"
+    input: mesh=lambda w: f"results/meshes/{S.mesh_path(JCURVES[w.case])}.msh"
     output:
         table="results/runs/jcurve/{case}/jcurve.csv",
         sidecar="results/runs/jcurve/{case}/jcurve.json",
-    params: case=lambda w: CASES[w.case]
+    params: case=lambda w: JCURVES[w.case]
     log: "results/logs/jcurve/{case}.log"
     benchmark: "results/benchmarks/jcurve/{case}.tsv"
     threads: 1

@@ -1,8 +1,27 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-description: Study configuration (config.yaml). Case-level keys are checked again, with the
-  allowed ranges, by the solver itself before any job runs.
+description: Study configuration (config.yaml or a user study). Case-level keys are checked
+  again, with the allowed ranges, by the solver itself before any job runs.
 type: object
 additionalProperties: false
+$defs:
+  study:
+    type: object
+    additionalProperties: false
+    properties:
+      base: {type: object, description: "a case (see README: Case files)"}
+      grid:
+        type: object
+        description: dotted key → list of values; every combination is one case
+        additionalProperties: {type: array, minItems: 1}
+      cases:
+        type: array
+        description: list of {dotted key → value}, one case each
+        minItems: 1
+        items: {type: object}
+  names:
+    oneOf:
+      - {type: string}
+      - {type: array, items: {type: string}, minItems: 1}
 properties:
   fidelity:
     type: string
@@ -13,18 +32,50 @@ properties:
       type: object
       additionalProperties: false
       properties:
-        h_tip: {type: number, exclusiveMinimum: 0}
-        num: {type: integer, minimum: 1}
-      required: [h_tip, num]
+        h_tip: {type: number, exclusiveMinimum: 0, description: "J-curves: tip element size, mm"}
+        num: {type: integer, minimum: 1, description: "J-curves: number of λ steps"}
+        h_over_eps: {type: number, exclusiveMinimum: 0, maximum: 0.34,
+                     description: "phase field: element size on the crack paths / ε"}
+        pf_num: {type: integer, minimum: 2, description: "phase field: number of λ steps"}
+      required: [h_tip, num, h_over_eps, pf_num]
+  resources:
+    type: object
+    additionalProperties: false
+    properties:
+      phasefield_ranks: {type: integer, minimum: 1, description: "MPI ranks per phase-field run"}
+      phasefield_minutes: {type: integer, minimum: 1, description: "runtime request (cluster)"}
+      mpirun: {type: string, description: "MPI launcher command, e.g. 'mpirun' or 'srun'"}
   jcurves:
     type: object
+    additionalProperties: {$ref: "#/$defs/study"}
+  phasefield:
+    type: object
+    additionalProperties: {$ref: "#/$defs/study"}
+  figures:
+    type: object
+    propertyNames: {pattern: "^[A-Za-z0-9_-]+$"}
     additionalProperties:
       type: object
       additionalProperties: false
       properties:
-        base: {type: object}
-        grid:
-          type: object
-          additionalProperties: {type: array, minItems: 1}
-      required: [base]
-required: [fidelity, jcurves]
+        title: {type: string}
+        panels:
+          type: array
+          minItems: 1
+          items:
+            type: object
+            additionalProperties: false
+            properties:
+              kind: {enum: [G, ratio, ratio_vs_a, modemap, contours, force, prediction]}
+              jcurves: {$ref: "#/$defs/names"}
+              phasefield: {$ref: "#/$defs/names"}
+              Gc: {type: array, items: {type: number, exclusiveMinimum: 0},
+                   description: "G panel: G_c lines, N/mm"}
+              Gc_over_mu: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0},
+                           description: "modemap panel: one map per G_c/μ, mm"}
+              stretches: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 1},
+                          description: "ratio_vs_a panel: one line per λ"}
+              deformed: {type: boolean, description: "contours panel: deformed configuration"}
+            required: [kind]
+      required: [panels]
+required: [fidelity, fidelities]

@@ -1,9 +1,12 @@
-"""Mesh one geometry (snakemake script)."""
+"""Mesh one geometry (snakemake script): a J-curve layer, or a phase-field layer refined
+along its growth paths."""
 import sys
 
 from solver import config as cfgmod
 from solver.geometry import build_mesh
+from solver.pfrun import layer_geometry
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
-stats = build_mesh(cfgmod.geometry(snakemake.params.case), snakemake.output[0])
-print(stats)
+case = snakemake.params.case
+geom = cfgmod.geometry(case) if snakemake.params.kind == "jcurve" else layer_geometry(case)
+print(build_mesh(geom, snakemake.output[0]))

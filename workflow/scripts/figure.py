@@ -1,0 +1,15 @@
+"""One figure from its runs (snakemake script); see solver.figures."""
+import json
+import sys
+from pathlib import Path
+
+from solver.figures import load_run, make_figure
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w")
+spec = snakemake.params.spec
+per_panel = [{"jcurves": [], "phasefield": []} for _ in spec["panels"]]
+for i, kind, path, table in snakemake.params.runs:
+    per_panel[i][kind].append(load_run(path, table))
+out = snakemake.output
+make_figure(spec, per_panel, out.png, out.pdf, out.csv)
+print(json.dumps({"figure": out.png, "runs": len(snakemake.params.runs)}))
