@@ -25,6 +25,15 @@ MESHES = {S.mesh_path(c): c for c in JCURVES.values()}
 PF_MESHES = {S.phasefield_mesh_path(c): c for c in PHASEFIELD.values()}
 FIGURES = config.get("figures") or {}
 
+# a corrupted or truncated mesh or result (checksum mismatch) is removed here, before the job
+# graph is built, so that it is rebuilt with everything that depends on it (a dry run only
+# reports it)
+from solver.integrity import remove_corrupt
+
+remove_corrupt([f"results/meshes/{m}.msh" for m in (*MESHES, *PF_MESHES)]
+               + [f"results/runs/jcurve/{p}" for p in JCURVES]
+               + [f"results/runs/phasefield/{p}" for p in PHASEFIELD], dry_run=workflow.dryrun)
+
 wildcard_constraints:
     case=r"[^ ]+",
     mesh=r"[^/]+",

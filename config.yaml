@@ -109,7 +109,8 @@ phasefield:
       <<: *pf
       material: {law: neo-hookean, mu: 1.0, nu: 0.4995}
       stretches: {stop: 1.1}
-      stop: {arm_growth: 0.4}
+      stop: {arm_growth: 0.2}
+      solver: {time_limit: 600}
     grid:
       geometry.crack: [horizontal, vertical]
   # Fig. 5: ν = 0.45, D/H = 10 and 20, G_c/μ = 0.01, 0.1, 1 mm
@@ -129,10 +130,12 @@ phasefield:
       kinematics: axisymmetric
       geometry: {crack: none, D: 25.0, H: 0.625, refine: [[0.0, 0.0, 4.0, 0.0]]}
       material: {law: neo-hookean, mu: 0.050490, nu: 0.4995}
-      fracture: {Gc: 0.075, sigma_ts: 0.24, sigma_hs: null, sigma_cs: 0.3086, eps: 0.02}
+      # ε = 0.04 mm (theirs: 0.02): the crack runs unstably once nucleated and the staggered
+      # passes follow it about one element per pass; a coarser ε halves them
+      fracture: {Gc: 0.075, sigma_ts: 0.24, sigma_hs: null, sigma_cs: 0.3086, eps: 0.04}
       stretches: {stop: 1.05}
       stop: {arm_growth: 1.5}
-      solver: {time_limit: 900}
+      solver: {time_limit: 600, max_passes: 600}
   # Fig. 1(e): natural rubber, D/H = 5, no pre-crack, plane strain; cracks may nucleate on
   # the axis or along the plates (both refined)
   fig1e:
@@ -143,7 +146,7 @@ phasefield:
       fracture: {Gc: 0.2, sigma_ts: 1.0, sigma_hs: 2.0, eps: 0.02}
       stretches: {stop: 1.2}
       stop: {arm_growth: 0.4}
-      solver: {time_limit: 900}
+      solver: {time_limit: 600}
 
 # Figures: a row of panels each. Panel kinds (README: "Figures"): G (G^H, G^V vs λ), ratio
 # (G^H/G^V vs λ), ratio_vs_a, modemap, contours (phase field z), force, prediction.
@@ -169,14 +172,14 @@ figures:
   fig4:
     title: "Influence of D/H, of the material law and of the crack position (ν = 0.4995)"
     panels:
-      - {kind: ratio, jcurves: fig4_neo_hookean}
-      - {kind: ratio, jcurves: fig4_power_law}
-      - {kind: ratio, jcurves: fig4_position}
+      - {kind: ratio, jcurves: fig4_neo_hookean, title: "neo-Hookean"}
+      - {kind: ratio, jcurves: fig4_power_law, title: "power law in I1, α = 4"}
+      - {kind: ratio, jcurves: fig4_position, title: "D/H = 5: cross at the centre or near the plate"}
   fig5:
     title: "Influence of G_c/μ (ν = 0.45; D/H = 10 and 20)"
     panels:
       - {kind: ratio, jcurves: fig5}
-      - {kind: contours, phasefield: fig5}
+      - {kind: contours, phasefield: fig5, title: "phase field z at the end of each run"}
   fig6:
     title: "Horizontal-only vs vertical-only crack of length a (D/H = 10, ν = 0.4995)"
     panels:

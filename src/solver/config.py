@@ -18,7 +18,7 @@ JCURVE_DEFAULTS = {
     "stretches": {"stop": 1.5, "num": 40, "values": None},
     "j_domains": [list(d) for d in DEFAULT_DOMAINS],
     "solver": {"rtol": 1e-10, "atol": 1e-10, "max_iterations": 25, "max_cutbacks": 8,
-               "quadrature_degree": None},
+               "quadrature_degree": None, "time_limit": None},
     "output": {"fields": False},
 }
 
@@ -63,6 +63,7 @@ def resolve_jcurve(given, check_j=True):
     for p in ("solver.max_iterations", "solver.max_cutbacks"):
         check_number(cfg, p, integer=True)
     check_number(cfg, "solver.quadrature_degree", positive=True, integer=True, optional=True)
+    check_number(cfg, "solver.time_limit", positive=True, optional=True)
     if cfg["formulation"] not in ("mixed", "p1", "p2"):
         raise InputError("formulation", cfg["formulation"], "must be one of mixed, p1, p2")
     doms = cfg["j_domains"]

@@ -74,10 +74,15 @@ def flat(cfg, prefix=""):
 
 
 def labels(runs):
-    """Label each run by the parameters that differ between the runs."""
+    """Label each run by the parameters that differ between the runs (D and H as D/H)."""
     flats = [flat(r.case) for r in runs]
-    varying = [k for k in LABELS if len({str(f.get(k)) for f in flats}) > 1]
-    return [", ".join(f"{LABELS[k]} = {f[k]}" if LABELS[k] else str(f[k])
+    for f in flats:
+        if "geometry.D" in f and "geometry.H" in f:
+            f["D/H"] = f"{f['geometry.D'] / f['geometry.H']:g}"
+    keys = ["D/H", *(k for k in LABELS if k not in ("geometry.D", "geometry.H"))]
+    varying = [k for k in keys if len({str(f.get(k)) for f in flats}) > 1]
+    name = {**LABELS, "D/H": "D/H"}
+    return [", ".join(f"{name[k]} = {f[k]}" if name[k] else str(f[k])
                       for k in varying if f.get(k) is not None) or "case" for f in flats]
 
 
@@ -382,11 +387,15 @@ def make_figure(spec, studies_per_panel, png, pdf, csv):
     """One figure: spec {title, panels: [...]}; studies_per_panel[i] = {kind: [Run, ...]}."""
     panels = spec["panels"]
     widths = [panel_width(p, s) for p, s in zip(panels, studies_per_panel)]
-    fig = plt.figure(figsize=(sum(widths), 4.2), layout="constrained")
+    # wide enough for the title (about 0.08 inch per character at 10 pt)
+    width = max(sum(widths), 0.08 * len(spec.get("title") or ""))
+    fig = plt.figure(figsize=(width, 4.2), layout="constrained")
     subs = np.atleast_1d(fig.subfigures(1, len(panels), width_ratios=widths))
     tables = []
     for i, (sf, panel, studies) in enumerate(zip(subs, panels, studies_per_panel)):
         df = PANELS[panel["kind"]].draw(sf, panel, studies)
+        if panel.get("title"):
+            sf.suptitle(panel["title"], fontsize=9)
         if len(panels) > 1:
             sf.text(0.0, 1.0, f"({chr(97 + i)})", ha="left", va="top", fontsize=10, weight="bold")
         tables.append(df.assign(panel=f"({chr(97 + i)}) {panel['kind']}"))

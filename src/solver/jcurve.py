@@ -71,7 +71,9 @@ def run_jcurve(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM_WOR
                          f"G_H = {d['G_H']:.4g}  G_V = {d['G_V']:.4g} N/mm  "
                          f"Newton {d['newton_iterations']}  {d['wall_time']:.2f} s")
 
-        rows, failure = case.run(lams, progress=report, max_cutbacks=sc["max_cutbacks"])
+        deadline = None if sc["time_limit"] is None else t_start + sc["time_limit"]
+        rows, failure = case.run(lams, progress=report, max_cutbacks=sc["max_cutbacks"],
+                                 deadline=deadline)
         table = [_row_dict(r, h, v, extra) for r in rows]
         timings = dict(case.solver.timings)
         if cfg["output"]["fields"]:
@@ -83,7 +85,7 @@ def run_jcurve(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM_WOR
         ndofs = case.solver.num_dofs()
         case.destroy()
         sidecar = {
-            "kind": "jcurve", "status": "failed" if failure else "ok", "failure": failure,
+            "kind": "jcurve", "status": failure["status"] if failure else "ok", "failure": failure,
             "parameters": cfg, "material": mat.describe(), "model": geom.model,
             "tips": [{"name": t.name, "point": list(t.point), "direction": list(t.direction),
                       "symmetry_factor": t.symmetry_factor, "r_max": t.r_max} for t in case.tips],

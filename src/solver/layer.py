@@ -14,7 +14,7 @@ from mpi4py import MPI
 import dolfinx.fem as fem
 
 from .elasticity import Dirichlet, HyperelasticSolver
-from .errors import InputError, SolveError
+from .errors import InputError, SolveError, TimeLimit
 from .jintegral import DEFAULT_DOMAINS, JIntegral
 
 
@@ -74,9 +74,10 @@ class LayerJCurve:
         local = min((2.0 * x[d].min() for d in self._faces if d.size), default=float("inf"))
         return self.solver.comm.allreduce(local, op=MPI.MIN)
 
-    def run(self, stretches, progress=None, max_cutbacks=8):
-        """Rows for each stretch; stops at the first stretch that fails for good and returns
-        (rows, failure) with failure None or {"reason", "last_stretch"}."""
+    def run(self, stretches, progress=None, max_cutbacks=8, deadline=None):
+        """Rows for each stretch; stops at the first stretch that fails for good, or once
+        time.perf_counter() passes `deadline`, and returns (rows, failure) with failure None
+        or {"reason", "last_stretch", "status": "failed" | "timeout"}."""
         for lam in stretches:
             if lam < 1.0:
                 raise InputError("stretches", lam, "the J-curve supports λ >= 1 (tension) only")
@@ -93,9 +94,11 @@ class LayerJCurve:
                 progress(row)
 
         try:
-            self.solver.ramp([lam - 1.0 for lam in stretches], record, max_cutbacks=max_cutbacks)
+            self.solver.ramp([lam - 1.0 for lam in stretches], record, max_cutbacks=max_cutbacks,
+                             deadline=deadline)
         except SolveError as err:
-            failure = {"reason": err.reason, "last_stretch": 1.0 + (err.last_load or 0.0)}
+            failure = {"reason": err.reason, "last_stretch": 1.0 + (err.last_load or 0.0),
+                       "status": "timeout" if isinstance(err, TimeLimit) else "failed"}
         return rows, failure
 
     def destroy(self):

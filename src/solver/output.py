@@ -1,4 +1,5 @@
-"""Result directories written atomically, and the table/sidecar writers every run uses."""
+"""Result directories written atomically (with their checksums, see `integrity`), and the
+table/sidecar writers every run uses."""
 
 import json
 import math
@@ -24,6 +25,9 @@ def atomic_directory(out_dir, comm=MPI.COMM_WORLD):
         yield work
         comm.barrier()
         if comm.rank == 0:
+            from .integrity import write_sums
+
+            write_sums(work)       # last: a result without intact sums is rebuilt
             if out_dir.exists():
                 shutil.rmtree(out_dir)
             work.rename(out_dir)

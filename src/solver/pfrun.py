@@ -320,6 +320,9 @@ def record_invalid(case, out_dir, reason):
     write_json(out_dir / "phasefield.json", {
         "kind": "phasefield", "status": "invalid", "stopped": reason, "last_stretch": 1.0,
         "first_growth": None, "parameters": case, "columns": COLUMNS, "versions": versions()})
+    from .integrity import write_sums
+
+    write_sums(out_dir)
 
 
 def arm_growth(a, extent_x, extent_y):

@@ -1,5 +1,7 @@
 rule mesh:
-    output: "results/meshes/{mesh}.msh"
+    output:
+        mesh="results/meshes/{mesh}.msh",
+        sha="results/meshes/{mesh}.msh.sha256",
     params:
         case=lambda w: MESHES[w.mesh] if w.mesh in MESHES else PF_MESHES[w.mesh],
         kind=lambda w: "jcurve" if w.mesh in MESHES else "phasefield",

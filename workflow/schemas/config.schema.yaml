@@ -67,6 +67,7 @@ properties:
             additionalProperties: false
             properties:
               kind: {enum: [G, ratio, ratio_vs_a, modemap, contours, force, prediction]}
+              title: {type: string, description: "panel title"}
               jcurves: {$ref: "#/$defs/names"}
               phasefield: {$ref: "#/$defs/names"}
               Gc: {type: array, items: {type: number, exclusiveMinimum: 0},

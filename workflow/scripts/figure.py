@@ -1,7 +1,6 @@
 """One figure from its runs (snakemake script); see solver.figures."""
 import json
 import sys
-from pathlib import Path
 
 from solver.figures import load_run, make_figure
 
