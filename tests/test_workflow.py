@@ -130,9 +130,34 @@ def _figures(workdir, cfg):
     return [workdir / "results" / "figures" / f"{f}.{e}" for f in cfg["figures"] for e in ("png", "pdf", "csv")]
 
 
+def _job_counts(text):
+    stats = text.split("Job stats")[1]
+    return {line.split()[0]: int(line.split()[1]) for line in stats.splitlines()[3:]
+            if len(line.split()) == 2 and line.split()[1].isdigit()}
+
+
 def test_smoke_workflow_builds_the_figures(tmp_path):
-    res = snakemake(["-j2", "--configfile", str(ROOT / "config" / "smoke.yaml")], tmp_path)
+    """The whole smoke graph, interrupted once and continued; then the figures, the report,
+    the cluster profile, nothing left to do, a corrupted result and mesh rebuilt, and exactly
+    the affected jobs rerun after a parameter change."""
+    smoke = ["--configfile", str(ROOT / "config" / "smoke.yaml")]
+    total = _job_counts(snakemake(["-n", "-j2", "--quiet", "rules", *smoke], tmp_path).stdout)["total"]
+    # interrupted (SIGTERM, as a scheduler or Ctrl-C would) once a few jobs are done ...
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
+    proc = subprocess.Popen(SNAKEMAKE + ["-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path),
+                                         "-j2", *smoke], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True, env=env)
+    done = 0
+    for line in proc.stdout:
+        done += line.startswith("Finished jobid")
+        if done >= 4:
+            proc.terminate()
+            break
+    proc.communicate(timeout=120)
+    # ... continues where it stopped: the finished jobs are not run again
+    res = snakemake(["-j2", *smoke], tmp_path)
     assert res.returncode == 0, res.stderr[-3000:]
+    assert _job_counts(res.stdout + res.stderr)["total"] <= total - 4
     for f in _figures(tmp_path, SMOKE):
         assert f.stat().st_size > 300, f
     # results record parameters, versions and status
@@ -155,11 +180,23 @@ def test_smoke_workflow_builds_the_figures(tmp_path):
     # a second run has nothing to do
     again = snakemake(["-j2", "-n", "--configfile", str(ROOT / "config" / "smoke.yaml")], tmp_path)
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
+    # a truncated result and a corrupted mesh are detected and rebuilt, with what uses them
+    hist = next((tmp_path / "results" / "runs" / "phasefield").rglob("kin=axisymmetric/**/history.csv"))
+    hist.write_text(hist.read_text()[:40])
+    mesh = next((tmp_path / "results" / "meshes").glob("crack=cross-near-plate*.msh"))
+    with open(mesh, "r+b") as f:
+        f.seek(200)
+        f.write(b"garbage")
+    plan = snakemake(["-n", "-j2", "--quiet", "rules", *smoke], tmp_path)
+    assert plan.stdout.count("would be removed and rebuilt (dry run)") == 2, plan.stdout[-2000:]
+    fixed = snakemake(["-j2", *smoke], tmp_path)
+    assert fixed.returncode == 0, fixed.stderr[-3000:]
+    counts = _job_counts(fixed.stdout + fixed.stderr)
+    assert counts["mesh"] == 1 and counts["jcurve"] == 1 and counts["phasefield"] == 1, counts
+    assert "integrity:" not in snakemake(["-n", "-j2", *smoke], tmp_path).stdout
     # a changed parameter reruns exactly the affected jobs: the phase-field case and the one
     # figure drawing it (its result directory is a new one; the J-curves are untouched)
     changed = tmp_path / "changed.yaml"
     changed.write_text(yaml.safe_dump(_with(SMOKE, "phasefield.chip.base.fracture.sigma_ts", 1.1)))
     plan = snakemake(["-n", "-j2", "--quiet", "rules", "--configfile", str(changed)], tmp_path)
-    stats = plan.stdout.split("Job stats")[1]
-    counts = {line.split()[0]: int(line.split()[1]) for line in stats.splitlines()[3:] if len(line.split()) == 2}
-    assert counts == {"phasefield": 1, "figure": 1, "all": 1, "total": 3}, stats
+    assert _job_counts(plan.stdout) == {"phasefield": 1, "figure": 1, "all": 1, "total": 3}, plan.stdout[-2000:]

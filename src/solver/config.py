@@ -18,7 +18,7 @@ JCURVE_DEFAULTS = {
     "stretches": {"stop": 1.5, "num": 40, "values": None},
     "j_domains": [list(d) for d in DEFAULT_DOMAINS],
     "solver": {"rtol": 1e-10, "atol": 1e-10, "max_iterations": 25, "max_cutbacks": 8,
-               "quadrature_degree": None, "time_limit": None},
+               "quadrature_degree": None, "time_limit": 3600.0},
     "output": {"fields": False},
 }
 

@@ -97,6 +97,14 @@ def _colors(n):
     return plt.cm.viridis_r([0.15 + 0.7 * i / max(1, n - 1) for i in range(n)])
 
 
+def _curves(ax, runs, draw):
+    """draw(ax, df, label, color) for each run with its label and colour; returns the
+    concatenated tables draw returns, tagged with the case and status."""
+    tables = [draw(ax, run.table, label, color, run).assign(case=label, status=run.status)
+              for run, label, color in zip(runs, labels(runs), _colors(len(runs)))]
+    return pd.concat(tables, ignore_index=True) if tables else pd.DataFrame()
+
+
 def aspect(case):
     return case["geometry"]["D"] / case["geometry"]["H"]
 
@@ -104,14 +112,14 @@ def aspect(case):
 # ------------------------------------------------------------------ J-curve panels
 def panel_G(sf, spec, studies):
     """G^H (solid) and G^V (dashed) against λ, log scale; optional G_c lines."""
-    runs = studies["jcurves"]
     ax = sf.subplots()
-    tables = []
-    for run, label, color in zip(runs, labels(runs), _colors(len(runs))):
-        df = run.table
+
+    def draw(ax, df, label, color, run):
         ax.plot(df.stretch, df.G_H, "-", color=color, label=f"$G^H$, {label}{_status_note(run)}")
         ax.plot(df.stretch, df.G_V, "--", color=color, label=f"$G^V$, {label}")
-        tables.append(df[["stretch", "G_H", "G_V"]].assign(case=label, status=run.status))
+        return df[["stretch", "G_H", "G_V"]]
+
+    table = _curves(ax, studies["jcurves"], draw)
     for gc in spec.get("Gc", []):
         ax.axhline(gc, color="0.4", lw=0.8, ls=":")
         ax.annotate(f"$G_c$ = {gc:g} N/mm", (ax.get_xlim()[0], gc), fontsize=7, va="bottom")
@@ -119,28 +127,28 @@ def panel_G(sf, spec, studies):
     ax.set_ylabel("energy release rate G (N/mm)")
     ax.set_yscale("log")
     ax.legend(fontsize=6)
-    return pd.concat(tables, ignore_index=True)
+    return table
 
 
 def panel_ratio(sf, spec, studies):
     """G^H/G^V against λ with the line G^H/G^V = 1."""
-    runs = studies["jcurves"]
     ax = sf.subplots()
-    tables = []
-    for run, label, color in zip(runs, labels(runs), _colors(len(runs))):
-        df = run.table
+
+    def draw(ax, df, label, color, run):
         ratio = df.G_H / df.G_V
         ax.plot(df.stretch, ratio, "-", color=color, label=label + _status_note(run))
         if run.status != "ok" and len(df):
             ax.plot(df.stretch.iloc[-1], ratio.iloc[-1], "x", color=color, ms=8)
-        tables.append(df[["stretch"]].assign(G_ratio=ratio, case=label, status=run.status))
+        return df[["stretch"]].assign(G_ratio=ratio)
+
+    table = _curves(ax, studies["jcurves"], draw)
     ax.axhline(1.0, color="k", lw=0.8, ls=":")
     ax.set_xlabel("stretch λ")
     ax.set_ylabel("$G^H/G^V$")
     ax.set_yscale("log")
     ax.legend(fontsize=7)
     ax.set_title("$G^H/G^V < 1$: the vertical (load-parallel) arm is favoured", fontsize=8)
-    return pd.concat(tables, ignore_index=True)
+    return table
 
 
 def critical_stretch(table, Gc):
@@ -302,19 +310,20 @@ def panel_force(sf, spec, studies):
     """Force on the layer against λ of each phase-field run (N/mm, or N for a disc)."""
     runs = studies["phasefield"]
     ax = sf.subplots()
-    tables = []
-    for run, label, color in zip(runs, labels(runs), _colors(len(runs))):
-        df = run.table
+
+    def draw(ax, df, label, color, run):
         ax.plot(df.stretch, df.force, "-", color=color, label=label + _status_note(run))
-        if len(df):
+        if len(df):        # the peak force
             i = int(df.force.idxmax())
             ax.plot(df.stretch[i], df.force[i], "o", color=color, ms=4)
-        tables.append(df[["stretch", "force", "growth_H", "growth_V"]].assign(case=label, status=run.status))
+        return df[["stretch", "force", "growth_H", "growth_V"]]
+
+    table = _curves(ax, runs, draw)
     unit = runs[0].sidecar.get("force_unit", "N/mm") if runs else "N/mm"
     ax.set_xlabel("stretch λ")
     ax.set_ylabel(f"force ({unit}{', per unit depth' if unit == 'N/mm' else ''})")
     ax.legend(fontsize=7)
-    return pd.concat(tables, ignore_index=True)
+    return table
 
 
 _MATCH = ("geometry.crack", "geometry.D", "geometry.H", "geometry.a", "geometry.d",

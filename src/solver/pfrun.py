@@ -48,7 +48,7 @@ PHASEFIELD_DEFAULTS = {
     "stretches": {"stop": 1.2, "num": 40, "values": None},
     "stop": {"arm_growth": None},
     "solver": {"tol_z": 1e-4, "max_passes": 200, "acceleration": "anderson", "max_cutbacks": 8,
-               "switch": "lagged", "max_newton": 50, "time_limit": None},
+               "switch": "lagged", "max_newton": 50, "time_limit": 14400.0},
     "output": {"fields": True, "picture": True},
 }
 KINEMATICS = ("plane-strain", "axisymmetric")
