@@ -119,16 +119,26 @@ def mesh_path(case):
     return "_".join(f"{k}={_fmt(g[k])}" for k in MESH_KEYS if g.get(k) is not None)
 
 
+def mesh_geometry(case):
+    """The LayerGeometry fields (a dict) that the mesh of a J-curve or phase-field case is
+    built from: for phase field, refined to h = (h/ε)·ε along the paths."""
+    if "fracture" in case:
+        from .pfrun import layer_geometry
+
+        geom = layer_geometry(case)
+    else:
+        geom = cfgmod.geometry(case)
+    return {k: (list(map(list, v)) if k == "refine_paths" else v)
+            for k, v in ((k, getattr(geom, k)) for k in geom.__dataclass_fields__)}
+
+
 def phasefield_mesh_path(case):
     """Phase-field meshes depend on the geometry refined to h = (h/ε)·ε along the paths."""
-    from .pfrun import layer_geometry
-
-    geom = layer_geometry(case)
     g = case["geometry"]
-    key = json.dumps({k: getattr(geom, k) for k in geom.__dataclass_fields__}, sort_keys=True,
-                     default=str)
+    geo = mesh_geometry(case)
+    key = json.dumps(geo, sort_keys=True, default=str)
     readable = "_".join(f"{k}={_fmt(g[k])}" for k in ("crack", "D", "H", "a", "d") if g.get(k) is not None)
-    return f"pf_{readable}_h={_fmt(geom.h_tip)}_{hashlib.sha256(key.encode()).hexdigest()[:8]}"
+    return f"pf_{readable}_h={_fmt(geo['h_tip'])}_{hashlib.sha256(key.encode()).hexdigest()[:8]}"
 
 
 def expand_config(config):

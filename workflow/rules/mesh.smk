@@ -3,7 +3,8 @@ rule mesh:
         mesh="results/meshes/{mesh}.msh",
         sha="results/meshes/{mesh}.msh.sha256",
     params:
-        case=lambda w: MESHES[w.mesh] if w.mesh in MESHES else PF_MESHES[w.mesh],
-        kind=lambda w: "jcurve" if w.mesh in MESHES else "phasefield",
+        # the meshed geometry only (h along the paths included), so that a material or solver
+        # change does not remesh
+        geometry=lambda w: S.mesh_geometry(MESHES[w.mesh] if w.mesh in MESHES else PF_MESHES[w.mesh]),
     log: "results/logs/mesh/{mesh}.log"
     script: "../scripts/mesh.py"
