@@ -25,14 +25,25 @@ MESHES = {S.mesh_path(c): c for c in JCURVES.values()}
 PF_MESHES = {S.phasefield_mesh_path(c): c for c in PHASEFIELD.values()}
 FIGURES = config.get("figures") or {}
 
-# a corrupted or truncated mesh or result (checksum mismatch) is removed here, before the job
-# graph is built, so that it is rebuilt with everything that depends on it (a dry run only
-# reports it)
+# A corrupted or truncated mesh or result (checksum mismatch) is removed here, before the job
+# graph is built, with the figures drawn from it, so that Snakemake rebuilds them (it does not
+# recreate a missing intermediate whose consumers are up to date); a dry run only reports.
+# A mesh is rebuilt when a job needs it.
 from solver.integrity import remove_corrupt
 
-remove_corrupt([f"results/meshes/{m}.msh" for m in (*MESHES, *PF_MESHES)]
-               + [f"results/runs/jcurve/{p}" for p in JCURVES]
-               + [f"results/runs/phasefield/{p}" for p in PHASEFIELD], dry_run=workflow.dryrun)
+_DRY = bool(getattr(workflow.output_settings, "dryrun", False))
+_BAD = set(remove_corrupt([f"results/meshes/{m}.msh" for m in (*MESHES, *PF_MESHES)]
+                          + [f"results/runs/jcurve/{p}" for p in JCURVES]
+                          + [f"results/runs/phasefield/{p}" for p in PHASEFIELD], dry_run=_DRY))
+for _fig, _spec in FIGURES.items():
+    _dirs = {f"results/runs/{'jcurve' if k == 'jcurves' else 'phasefield'}/{p}"
+             for panel in _spec["panels"] for k in ("jcurves", "phasefield")
+             for n in ([panel[k]] if isinstance(panel.get(k), str) else panel.get(k) or [])
+             for p, _ in RUNS[k][n]}
+    if _dirs & _BAD and not _DRY:
+        for _ext in ("png", "pdf", "csv"):
+            if os.path.exists(f"results/figures/{_fig}.{_ext}"):
+                os.remove(f"results/figures/{_fig}.{_ext}")
 
 wildcard_constraints:
     case=r"[^ ]+",

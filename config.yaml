@@ -157,7 +157,7 @@ figures:
     panels:
       - {kind: contours, phasefield: fig1c}
       - {kind: contours, phasefield: fig1e}
-      - {kind: force, phasefield: [fig1c]}
+      - {kind: force, phasefield: [fig1c], title: "(a): force on the disc"}
   fig2:
     title: "Cross crack (ν = 0.4995, D/H = 10) and horizontal vs vertical initial cracks"
     panels:

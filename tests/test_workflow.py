@@ -5,8 +5,10 @@ jobs rerun after one), and failures recorded as results."""
 import copy
 import json
 import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -142,19 +144,23 @@ def test_smoke_workflow_builds_the_figures(tmp_path):
     the affected jobs rerun after a parameter change."""
     smoke = ["--configfile", str(ROOT / "config" / "smoke.yaml")]
     total = _job_counts(snakemake(["-n", "-j2", "--quiet", "rules", *smoke], tmp_path).stdout)["total"]
-    # interrupted (SIGTERM, as a scheduler or Ctrl-C would) once a few jobs are done ...
+    # interrupted once a few jobs are done: SIGINT to the process group, as Ctrl-C in a
+    # terminal sends it (the running jobs die with Snakemake) ...
     env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
-    proc = subprocess.Popen(SNAKEMAKE + ["-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path),
-                                         "-j2", *smoke], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            text=True, env=env)
-    done = 0
-    for line in proc.stdout:
-        done += line.startswith("Finished jobid")
-        if done >= 4:
-            proc.terminate()
-            break
-    proc.communicate(timeout=120)
-    # ... continues where it stopped: the finished jobs are not run again
+    log = tmp_path / "interrupted.log"
+    with open(log, "w") as out:
+        proc = subprocess.Popen(SNAKEMAKE + ["-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path),
+                                             "-j2", *smoke], stdout=out, stderr=subprocess.STDOUT, env=env,
+                                start_new_session=True)
+        deadline = time.time() + 300
+        while (sum(line.startswith("Finished jobid") for line in log.read_text().splitlines()) < 4
+               and proc.poll() is None and time.time() < deadline):
+            time.sleep(0.5)
+        os.killpg(proc.pid, signal.SIGINT)
+        proc.wait(timeout=300)
+    # ... continues where it stopped (after `--unlock`: an interrupted Snakemake keeps its lock);
+    # the finished jobs are not run again, the killed ones are (rerun-incomplete)
+    assert snakemake(["--unlock", *smoke], tmp_path).returncode == 0
     res = snakemake(["-j2", *smoke], tmp_path)
     assert res.returncode == 0, res.stderr[-3000:]
     assert _job_counts(res.stdout + res.stderr)["total"] <= total - 4
@@ -180,15 +186,19 @@ def test_smoke_workflow_builds_the_figures(tmp_path):
     # a second run has nothing to do
     again = snakemake(["-j2", "-n", "--configfile", str(ROOT / "config" / "smoke.yaml")], tmp_path)
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
-    # a truncated result and a corrupted mesh are detected and rebuilt, with what uses them
+    # a truncated result and a corrupted mesh are detected and rebuilt, with what uses them (a
+    # mesh is rebuilt when a job needs it: here the J-curve result on it is corrupted too)
     hist = next((tmp_path / "results" / "runs" / "phasefield").rglob("kin=axisymmetric/**/history.csv"))
     hist.write_text(hist.read_text()[:40])
     mesh = next((tmp_path / "results" / "meshes").glob("crack=cross-near-plate*.msh"))
     with open(mesh, "r+b") as f:
         f.seek(200)
         f.write(b"garbage")
+    table = next((tmp_path / "results" / "runs" / "jcurve").rglob("crack=cross-near-plate/**/jcurve.csv"))
+    table.write_text(table.read_text().replace("1.0", "1.1", 1))
     plan = snakemake(["-n", "-j2", "--quiet", "rules", *smoke], tmp_path)
-    assert plan.stdout.count("would be removed and rebuilt (dry run)") == 2, plan.stdout[-2000:]
+    assert plan.stdout.count("would be removed and rebuilt (dry run)") == 3, plan.stdout[-2000:]
+    assert mesh.exists()          # a dry run only reports
     fixed = snakemake(["-j2", *smoke], tmp_path)
     assert fixed.returncode == 0, fixed.stderr[-3000:]
     counts = _job_counts(fixed.stdout + fixed.stderr)
@@ -197,6 +207,6 @@ def test_smoke_workflow_builds_the_figures(tmp_path):
     # a changed parameter reruns exactly the affected jobs: the phase-field case and the one
     # figure drawing it (its result directory is a new one; the J-curves are untouched)
     changed = tmp_path / "changed.yaml"
-    changed.write_text(yaml.safe_dump(_with(SMOKE, "phasefield.chip.base.fracture.sigma_ts", 1.1)))
+    changed.write_text(yaml.safe_dump(_with(SMOKE, "phasefield.chip.base.fracture.sigma_ts", 1.1), sort_keys=True))
     plan = snakemake(["-n", "-j2", "--quiet", "rules", "--configfile", str(changed)], tmp_path)
     assert _job_counts(plan.stdout) == {"phasefield": 1, "figure": 1, "all": 1, "total": 3}, plan.stdout[-2000:]

@@ -278,6 +278,9 @@ def panel_contours(sf, spec, studies):
         first = side.get("first_growth")
         outcome = (f"{ARM_NAMES[first['arm']]} arm grows first at λ = {first['stretch']:.3f}"
                    if first else "no growth")
+        if run.case["geometry"]["crack"] == "none" and len(run.table):
+            last = run.table.iloc[-1]     # nucleation: where z is smallest
+            outcome = f"min z = {last.min_z:.2f} at (x, y) = ({last.min_z_x:.2f}, {last.min_z_y:.2f}) mm"
         if run.snapshot is None:
             ax.text(0.5, 0.5, "no snapshot\n(run failed before writing, or MPI run)",
                     ha="center", va="center", transform=ax.transAxes, fontsize=7)

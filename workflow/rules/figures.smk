@@ -1,3 +1,6 @@
+import json
+
+
 def figure_runs(fig):
     """[(panel index, kind, study, case path)] of every run a figure draws."""
     out = []
@@ -6,7 +9,7 @@ def figure_runs(fig):
             names = panel.get(kind) or []
             for name in [names] if isinstance(names, str) else names:
                 out += [(i, kind, name, p) for p, _ in RUNS[kind][name]]
-    return out
+    return sorted(out)   # canonical order: a reordered config is the same figure
 
 
 def run_file(kind, path):
@@ -21,7 +24,8 @@ rule figure:
         pdf="results/figures/{fig}.pdf",
         csv="results/figures/{fig}.csv",
     params:
-        spec=lambda w: FIGURES[w.fig],
+        # canonical JSON: the same figure written with its keys in another order is unchanged
+        spec=lambda w: json.dumps(FIGURES[w.fig], sort_keys=True),
         runs=lambda w: [(i, k, p, run_file(k, p)) for i, k, _, p in figure_runs(w.fig)],
     log: "results/logs/figures/{fig}.log"
     script: "../scripts/figure.py"

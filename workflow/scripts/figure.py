@@ -5,7 +5,7 @@ import sys
 from solver.figures import load_run, make_figure
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
-spec = snakemake.params.spec
+spec = json.loads(snakemake.params.spec)
 per_panel = [{"jcurves": [], "phasefield": []} for _ in spec["panels"]]
 for i, kind, path, table in snakemake.params.runs:
     per_panel[i][kind].append(load_run(path, table))
