@@ -6,8 +6,9 @@ and `paper` fidelities (config.yaml). One command:
 J-curves (cross crack, D/H = 10, ν = 0.4995, a = 0.1 mm, mixed unless stated): tip element size
 h_tip ∈ {0.005, 0.0025, 0.00125}, the number of λ steps to 1.08 ∈ {10, 20, 40, 80}, Newton
 tolerance rtol = atol ∈ {1e-6, 1e-10}, and P2 at h_tip = 0.0025. Reference: mixed,
-h_tip = 0.000625, 80 steps, 1e-10. Errors: the largest relative error of G^H, G^V over
-λ ∈ {1.02, 1.04, 1.06, 1.08} (tables interpolated linearly, as the workflow does), and the
+h_tip = 0.000625, 80 steps, 1e-10 (it stops at λ = 1.068: README "Near-tip compression").
+Errors: the largest relative error of G^H, G^V over λ ∈ {1.02, 1.04, 1.06} (tables
+interpolated linearly, as the workflow does), and the
 error of λ_c − 1 where max(G^H, G^V) reaches G_c = 0.1 N/mm (the failure-mode map's number).
 
 Phase field (the Fig. 3(a) ν = 0.4995 run, G_c/μ = 0.1 mm): h/ε ∈ {1/3, 1/4, 1/5} × λ steps
@@ -37,7 +38,7 @@ from solver.figures import critical_stretch  # noqa: E402
 from solver.jcurve import run_jcurve  # noqa: E402
 from solver.pfrun import run_phasefield  # noqa: E402
 
-LAM_CHECK = [1.02, 1.04, 1.06, 1.08]
+LAM_CHECK = [1.02, 1.04, 1.06]   # the reference mesh stops at λ = 1.068 (near-tip det F → 0)
 GC = 0.1
 
 
@@ -57,7 +58,10 @@ def run_j(tmp, **kw):
 
 def jcurve_part(tmp):
     run_j(tmp, h_tip=0.005, num=4, tol=1e-10)      # warm-up: compile the forms once
-    _, ref, ref_wall = run_j(tmp, h_tip=0.000625, num=80, tol=1e-10)
+    ref_side, ref, ref_wall = run_j(tmp, h_tip=0.000625, num=80, tol=1e-10)
+    print("reference:", ref_side["status"], "up to λ =", ref.stretch.max(), flush=True)
+    if ref.stretch.max() < LAM_CHECK[-1] - 1e-9:
+        sys.exit(f"the reference stopped at λ = {ref.stretch.max():.4f} < {LAM_CHECK[-1]}")
     lc_ref = critical_stretch(ref, GC)[0]
     g_ref = {c: np.interp(LAM_CHECK, ref.stretch, ref[c]) for c in ("G_H", "G_V")}
     grid = [dict(h_tip=h, num=n, tol=t) for h in (0.005, 0.0025, 0.00125) for n in (10, 20, 40, 80)
@@ -127,8 +131,7 @@ def plot(jdf, pdf, png):
     panels = [(jdf, "err_G", "J-curve: max rel. error of $G^H, G^V$", {"quick": dict(h_tip=0.0025, num=40, tol=1e-10),
                                                                          "paper": dict(h_tip=0.00125, num=80, tol=1e-10)}),
               (jdf, "err_lambda_c", "J-curve: rel. error of $λ_c − 1$ ($G_c$ = 0.1 N/mm)", {}),
-              (pdf, "err_lambda_init", "phase field: rel. error of $λ_{init} − 1$", {"quick": dict(h_over_eps=1 / 3),
-                                                                                  "paper": dict(h_over_eps=1 / 5)}),
+              (pdf, "err_lambda_init", "phase field: rel. error of $λ_{init} − 1$ (0: plotted at the floor)", {}),
               (pdf, "err_force", "phase field: rel. error of the force at λ = 1.014", {})]
     panels = [p for p in panels if p[0] is not None]
     fig, axes = plt.subplots(1, len(panels), figsize=(4.5 * len(panels), 4), layout="constrained")
@@ -150,7 +153,8 @@ def plot(jdf, pdf, png):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--part", choices=("jcurve", "phasefield", "all"), default="all")
+    ap.add_argument("--part", choices=("jcurve", "phasefield", "all", "plot"), default="all",
+                    help="plot: only redraw the figure from the CSVs")
     args = ap.parse_args(argv)
     OUT.mkdir(parents=True, exist_ok=True)
     jdf = pdf = None

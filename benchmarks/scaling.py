@@ -3,8 +3,8 @@ and the check that they give the same numbers.
 
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/scaling.py [--ranks 1 2]
 
-J-curve: cross crack, D/H = 20 (D = 20 mm, H = 1 mm), ν = 0.4995, mixed, h_tip = 0.0005 mm,
-10 λ steps to 1.05. Phase field: the Fig. 3(a) ν = 0.4995 run at h/ε = 1/5, λ = 1.005 … 1.016
+J-curve: cross crack, D/H = 20 (D = 20 mm, H = 1 mm), ν = 0.4995, mixed, h_tip = 0.0005 mm
+and h_max = 0.02 mm (a fine mesh everywhere: about 10^5 DOFs), 6 λ steps to 1.03. Phase field: the Fig. 3(a) ν = 0.4995 run at h/ε = 1/5, λ = 1.005 … 1.016
 (damage near the tips, before growth). Each runs through the CLI under `mpirun -n N` (as root
 the Open MPI variables of scripts/test.sh are needed). Recorded: wall time of the whole run,
 solver time, DOFs, the last force and G (J-curve) or min z (phase field) and their deviation
@@ -29,8 +29,9 @@ OUT = ROOT / "benchmarks" / "results"
 PY = str(ROOT / ".venv" / "bin" / "python")
 
 CASES = {
-    "jcurve": {"geometry": {"crack": "cross", "D": 20.0, "H": 1.0, "a": 0.1, "h_tip": 0.0005},
-               "material": {"nu": 0.4995}, "stretches": {"stop": 1.05, "num": 10}},
+    "jcurve": {"geometry": {"crack": "cross", "D": 20.0, "H": 1.0, "a": 0.1, "h_tip": 0.0005,
+                            "h_max": 0.02},
+               "material": {"nu": 0.4995}, "stretches": {"stop": 1.03, "num": 6}},
     "phasefield": {"geometry": {"crack": "cross", "a": 0.1, "D": 10.0, "H": 1.0},
                    "material": {"nu": 0.4995},
                    "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "eps": 0.02,
@@ -48,11 +49,13 @@ def run(kind, ranks, tmp):
            "OMPI_MCA_btl": "^tcp", "OPENBLAS_NUM_THREADS": "1"}
     cmd = (["mpirun", "-n", str(ranks)] if ranks > 1 else []) + [PY, "-m", "solver", kind, "--config",
                                                                  str(cfg), "--out", str(out), "--quiet"]
-    subprocess.run(cmd, check=True, env=env, timeout=3600)
+    rc = subprocess.run(cmd, env=env, timeout=3600).returncode
     side = json.loads((out / f"{kind}.json").read_text())
+    if rc != 0:
+        print(f"{kind} on {ranks} ranks: exit {rc}, status {side['status']}", flush=True)
     table = pd.read_csv(out / ("jcurve.csv" if kind == "jcurve" else "history.csv"))
     last = table.iloc[-1]
-    row = {"kind": kind, "ranks": ranks, "wall_time": side["wall_time"],
+    row = {"kind": kind, "ranks": ranks, "status": side["status"], "wall_time": side["wall_time"],
            "solver_time": sum(v for v in side.get("timings", {}).values() if isinstance(v, (int, float))),
            "dofs": side.get("dofs"), "cells": side["mesh"].get("n_cells"), "force": last.force}
     row.update({"G_V": last.G_V} if kind == "jcurve" else {"min_z": last.min_z})

@@ -210,3 +210,19 @@ def test_smoke_workflow_builds_the_figures(tmp_path):
     changed.write_text(yaml.safe_dump(_with(SMOKE, "phasefield.chip.base.fracture.sigma_ts", 1.1), sort_keys=True))
     plan = snakemake(["-n", "-j2", "--quiet", "rules", "--configfile", str(changed)], tmp_path)
     assert _job_counts(plan.stdout) == {"phasefield": 1, "figure": 1, "all": 1, "total": 3}, plan.stdout[-2000:]
+
+
+@pytest.mark.mpi
+def test_phase_field_jobs_run_under_mpirun_with_resources_ranks(tmp_path):
+    """resources.phasefield_ranks: 2 runs each phase-field job as `mpirun -n 2 solver
+    phasefield`; the outcome is that of the serial run (V arm first at λ = 1.02)."""
+    cfg = copy.deepcopy(SMOKE)
+    cfg["resources"] = {"phasefield_ranks": 2, "phasefield_minutes": 10, "mpirun": "mpirun"}
+    path = tmp_path / "mpi.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    res = snakemake(["smoke_phasefield", "-j2", "--configfile", str(path)], tmp_path)
+    assert res.returncode == 0, res.stderr[-3000:]
+    sides = [json.loads(p.read_text()) for p in (tmp_path / "results" / "runs" / "phasefield").rglob("phasefield.json")]
+    assert len(sides) == 2 and all(s["status"] == "ok" and s["mesh"]["n_ranks"] == 2 for s in sides)
+    cross = next(s for s in sides if s["parameters"]["geometry"]["crack"] == "cross")
+    assert cross["first_growth"] == {"stretch": pytest.approx(1.02), "arm": "V"}

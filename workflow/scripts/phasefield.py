@@ -1,14 +1,14 @@
 """One phase-field case (snakemake script). A failed solve is written as its status, not
 raised, so that the rest of the graph completes and the figures show where the run stopped.
-With resources.ranks > 1 the case runs under mpirun through the solver's CLI."""
+With resources.ranks > 1 the case runs under mpirun through the solver's CLI; this process
+then must not initialise MPI itself (an MPI singleton cannot launch mpirun), so the solver is
+imported only where it is used."""
+import os
 import subprocess
 import sys
 from pathlib import Path
 
 import yaml
-
-from solver.pfrun import record_invalid, run_phasefield
-from solver.errors import InputError
 
 log = open(snakemake.log[0], "w")
 sys.stdout = sys.stderr = log
@@ -20,10 +20,16 @@ if ranks > 1:
     cmd = [*snakemake.params.mpirun.split(), "-n", str(ranks), sys.executable, "-m", "solver",
            "phasefield", "--config", str(case_file), "--out", str(out), "--mesh", snakemake.input.mesh]
     print(" ".join(cmd), flush=True)
-    rc = subprocess.call(cmd, stdout=log, stderr=log)
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_COMM", "PMIX_", "OMPI_MCA_ess"))}
+    rc = subprocess.call(cmd, stdout=log, stderr=log, env=env)
     if rc == 2 or not Path(snakemake.output.sidecar).exists():   # invalid input or crash
+        from solver.pfrun import record_invalid
+
         record_invalid(case, out, f"mpirun exited with {rc}; see this log")
 else:
+    from solver.errors import InputError
+    from solver.pfrun import record_invalid, run_phasefield
+
     try:
         side = run_phasefield(case, out, mesh_path=snakemake.input.mesh,
                               progress=lambda s: print(s, flush=True))
