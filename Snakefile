@@ -33,14 +33,10 @@ from solver.integrity import remove_corrupt
 
 _DRY = bool(getattr(workflow.output_settings, "dryrun", False))
 _BAD = set(remove_corrupt([f"results/meshes/{m}.msh" for m in (*MESHES, *PF_MESHES)]
-                          + [f"results/runs/jcurve/{p}" for p in JCURVES]
-                          + [f"results/runs/phasefield/{p}" for p in PHASEFIELD], dry_run=_DRY))
+                          + [S.run_dir(k, p) for k in S.KINDS for runs in RUNS[k].values() for p, _ in runs],
+                          dry_run=_DRY))
 for _fig, _spec in FIGURES.items():
-    _dirs = {f"results/runs/{'jcurve' if k == 'jcurves' else 'phasefield'}/{p}"
-             for panel in _spec["panels"] for k in ("jcurves", "phasefield")
-             for n in ([panel[k]] if isinstance(panel.get(k), str) else panel.get(k) or [])
-             for p, _ in RUNS[k][n]}
-    if _dirs & _BAD and not _DRY:
+    if not _DRY and _BAD & {S.run_dir(k, p) for _, k, p in S.figure_runs(_spec, RUNS)}:
         for _ext in ("png", "pdf", "csv"):
             if os.path.exists(f"results/figures/{_fig}.{_ext}"):
                 os.remove(f"results/figures/{_fig}.{_ext}")

@@ -269,6 +269,8 @@ def _window(run):
 def panel_contours(sf, spec, studies):
     """Phase-field z of each run at its last stretch, cut out near the cracks (reference
     configuration, or deformed with `deformed: true`), titled with the run and its outcome."""
+    from .pfrun import draw_z    # the picture of a single run draws z the same way
+
     runs = studies["phasefield"]
     deformed = spec.get("deformed", False)
     axes = np.atleast_1d(sf.subplots(1, len(runs)))
@@ -301,12 +303,6 @@ def panel_contours(sf, spec, studies):
     if m is not None:
         sf.colorbar(m, ax=list(axes), label="z (1 intact, 0 broken)", shrink=0.8)
     return pd.DataFrame(rows)
-
-
-def draw_z(ax, snapshot, deformed):
-    from .pfrun import draw_z as draw
-
-    return draw(ax, snapshot, deformed)
 
 
 def panel_force(sf, spec, studies):

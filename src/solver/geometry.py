@@ -306,6 +306,18 @@ def _threshold(field_in, h, r, geom):
     return t
 
 
+def distance_to_segments(points, segments):
+    """Distance (mm) of each of the points (n, 2) to the nearest of the segments
+    [(x0, y0, x1, y1, ...)] (extra entries, e.g. a path's h, are ignored)."""
+    X = np.asarray(points)[:, :2]
+    d = np.full(len(X), np.inf)
+    for x0, y0, x1, y1, *_ in segments:
+        p0, v = np.array([x0, y0]), np.array([x1 - x0, y1 - y0])
+        s = np.clip(((X - p0) @ v) / max(v @ v, 1e-30), 0.0, 1.0)
+        d = np.minimum(d, np.linalg.norm(X - p0 - s[:, None] * v, axis=1))
+    return d
+
+
 def _segment_distance(x0, y0, x1, y1):
     """MathEval expression of the distance to segment (x0,y0)-(x1,y1) (no model entity needed,
     so the path does not constrain the mesh)."""

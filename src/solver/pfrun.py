@@ -29,7 +29,7 @@ from . import config as cfgmod
 from .checkpoint import Checkpoint
 from .domain import Domain
 from .errors import InputError, SolveError, TimeLimit
-from .geometry import build_mesh
+from .geometry import build_mesh, distance_to_segments
 from .layer import force_factor, layer_conditions
 from .nucleation import DruckerPragerNucleation, Strength, patch_factors
 from .output import atomic_directory, write_json, write_table
@@ -164,12 +164,7 @@ def path_element_size(domain, geom):
     msh = domain.mesh
     x = msh.geometry.x[:, :2]
     dm = C.geometry_dofmap(msh)[: msh.topology.index_map(2).size_local, :3]
-    h_nom = geom.refine_paths[0][4]
-    near = np.zeros(len(x), dtype=bool)
-    for x0, y0, x1, y1, _ in geom.refine_paths:
-        p0, d = np.array([x0, y0]), np.array([x1 - x0, y1 - y0])
-        s = np.clip(((x - p0) @ d) / max(d @ d, 1e-30), 0.0, 1.0)
-        near |= np.linalg.norm(x - p0 - s[:, None] * d, axis=1) < 2.0 * h_nom
+    near = distance_to_segments(x, geom.refine_paths) < 2.0 * geom.refine_paths[0][4]
     cells = dm[near[dm].any(axis=1)]
     if not len(cells):
         return msh.comm.allreduce(0.0, op=MPI.MAX)
@@ -226,7 +221,8 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
             pf.restore(load, **arrays)
             if progress and comm.rank == 0:
                 progress(f"resuming from the checkpoint at λ = {1.0 + load:.4f} ({len(rows)} steps done)")
-        crack_a = 0.0 if cfg["geometry"]["crack"] == "none" else cfg["geometry"]["a"]
+        a = 0.0 if cfg["geometry"]["crack"] == "none" else cfg["geometry"]["a"]
+        crack_a = (a, a)
         if cfg["geometry"]["precrack"] == "band":
             # growth is measured from the band's own broken extent (its core reaches a + h)
             band = pf.crack_band(crack_segments(cfg))
@@ -312,24 +308,18 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
 def record_invalid(case, out_dir, reason):
     """Write the result of a case that could not run (status "invalid", the reason, no rows),
     so that a workflow completes and its figures say what failed."""
-    from pathlib import Path
-
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    write_table(out_dir / "history.csv", COLUMNS, [])
-    write_json(out_dir / "phasefield.json", {
-        "kind": "phasefield", "status": "invalid", "stopped": reason, "last_stretch": 1.0,
-        "first_growth": None, "parameters": case, "columns": COLUMNS, "versions": versions()})
-    from .integrity import write_sums
-
-    write_sums(out_dir)
+    with atomic_directory(out_dir, MPI.COMM_SELF) as work:
+        write_table(work / "history.csv", COLUMNS, [])
+        write_json(work / "phasefield.json", {
+            "kind": "phasefield", "status": "invalid", "stopped": reason, "last_stretch": 1.0,
+            "first_growth": None, "parameters": case, "columns": COLUMNS, "versions": versions()})
 
 
 def arm_growth(a, extent_x, extent_y):
     """(growth of the H arm, growth of the V arm, leading arm "H" | "V" | "both" | "none"), mm:
-    how far the broken zone reaches beyond the pre-crack tips (arm length a, mm, or a pair
-    (a_H, a_V); 0 without pre-crack, where it is the extent of a nucleated crack)."""
-    a_h, a_v = a if isinstance(a, tuple) else (a, a)
+    how far the broken zone reaches beyond the pre-crack tips (arm lengths a = (a_H, a_V), mm;
+    0 without pre-crack, where it is the extent of a nucleated crack)."""
+    a_h, a_v = a
     gh = max(0.0, extent_x - a_h) if extent_x > 0 else 0.0
     gv = max(0.0, extent_y - a_v) if extent_y > 0 else 0.0
     lead = "none" if max(gh, gv) == 0 else ("H" if gh > gv else "V" if gv > gh else "both")

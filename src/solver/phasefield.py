@@ -291,14 +291,11 @@ class PhaseFieldSolver:
         [(x0, y0, x1, y1)] (mm): z = 0 within `core` of them (default: the element size h of
         δ^ε, so that the first element row is broken, not just the line), then the optimal AT1
         profile 1 − (1 − d'/2ε)² over d' = d − core < 2ε."""
-        X, eps = self.coords, self.nuc.eps
+        from .geometry import distance_to_segments
+
+        eps = self.nuc.eps
         core = self.nuc.h if core is None else core
-        d = np.full(len(X), np.inf)
-        for x0, y0, x1, y1 in segments:
-            p0, v = np.array([x0, y0]), np.array([x1 - x0, y1 - y0])
-            s = np.clip(((X - p0) @ v) / max(v @ v, 1e-30), 0.0, 1.0)
-            d = np.minimum(d, np.linalg.norm(X - p0 - s[:, None] * v, axis=1))
-        d = np.clip(d - core * (1.0 + 1e-9), 0.0, 2.0 * eps)
+        d = np.clip(distance_to_segments(self.coords, segments) - core * (1.0 + 1e-9), 0.0, 2.0 * eps)
         return 1.0 - (1.0 - d / (2.0 * eps)) ** 2
 
     def set_z(self, z):

@@ -27,6 +27,9 @@ PATH_KEYS = [("kinematics", "kin"), ("geometry.crack", "crack"), ("geometry.D", 
              ("formulation", "form"), ("geometry.h_tip", "htip"), ("fracture.h_over_eps", "hoe")]
 MESH_KEYS = ["crack", "D", "H", "a", "d", "h_tip", "h_max", "r_tip", "grading", "h_corner"]
 KINDS = ("jcurves", "phasefield")
+#: where the workflow keeps each kind's runs, and the table in each run directory
+RUN_ROOT = {"jcurves": "results/runs/jcurve", "phasefield": "results/runs/phasefield"}
+TABLE = {"jcurves": "jcurve.csv", "phasefield": "history.csv"}
 RULE_NAMES = ("all", "mesh", "jcurve", "phasefield", "figure")
 
 
@@ -152,6 +155,30 @@ def expand_config(config):
     return out
 
 
+def panel_studies(panel):
+    """[(kind, study name)] that a figure panel draws (a study may be named or listed)."""
+    out = []
+    for kind in KINDS:
+        names = panel.get(kind) or []
+        out += [(kind, n) for n in ([names] if isinstance(names, str) else names)]
+    return out
+
+
+def figure_runs(spec, runs):
+    """[(panel index, kind, case path)] of every run a figure draws, in a canonical order (a
+    config with its keys reordered is the same figure); runs as from expand_config."""
+    return sorted((i, kind, p) for i, panel in enumerate(spec["panels"])
+                  for kind, name in panel_studies(panel) for p, _ in runs[kind][name])
+
+
+def run_dir(kind, path):
+    return f"{RUN_ROOT[kind]}/{path}"
+
+
+def run_table(kind, path):
+    return f"{RUN_ROOT[kind]}/{path}/{TABLE[kind]}"
+
+
 def check_figures(config):
     """Every panel of every figure names a study of the right kind (InputError otherwise)."""
     from .figures import PANELS
@@ -169,11 +196,10 @@ def check_figures(config):
                 if key not in panel:
                     raise InputError(f"{where}.{key}", None, f"a '{kind}' panel needs {key}")
             for key in PANELS[kind].needs:
-                names = panel.get(key)
-                if names is None:
+                if panel.get(key) is None:
                     raise InputError(f"{where}.{key}", None, f"a '{kind}' panel needs the {key} "
                                      f"studies it draws")
-                for n in [names] if isinstance(names, str) else names:
-                    if n not in (config.get(key) or {}):
-                        raise InputError(f"{where}.{key}", n, f"a study in the config's {key}: "
-                                         f"{sorted(config.get(key) or {})}")
+            for key, n in panel_studies(panel):
+                if n not in (config.get(key) or {}):
+                    raise InputError(f"{where}.{key}", n, f"a study in the config's {key}: "
+                                     f"{sorted(config.get(key) or {})}")

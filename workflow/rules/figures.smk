@@ -1,24 +1,8 @@
 import json
 
 
-def figure_runs(fig):
-    """[(panel index, kind, study, case path)] of every run a figure draws."""
-    out = []
-    for i, panel in enumerate(FIGURES[fig]["panels"]):
-        for kind in ("jcurves", "phasefield"):
-            names = panel.get(kind) or []
-            for name in [names] if isinstance(names, str) else names:
-                out += [(i, kind, name, p) for p, _ in RUNS[kind][name]]
-    return sorted(out)   # canonical order: a reordered config is the same figure
-
-
-def run_file(kind, path):
-    return (f"results/runs/jcurve/{path}/jcurve.csv" if kind == "jcurves"
-            else f"results/runs/phasefield/{path}/history.csv")
-
-
 rule figure:
-    input: lambda w: sorted({run_file(k, p) for _, k, _, p in figure_runs(w.fig)})
+    input: lambda w: sorted({S.run_table(k, p) for _, k, p in S.figure_runs(FIGURES[w.fig], RUNS)})
     output:
         png=report("results/figures/{fig}.png", caption="../report/figure.rst", category="Figures"),
         pdf="results/figures/{fig}.pdf",
@@ -26,7 +10,7 @@ rule figure:
     params:
         # canonical JSON: the same figure written with its keys in another order is unchanged
         spec=lambda w: json.dumps(FIGURES[w.fig], sort_keys=True),
-        runs=lambda w: [(i, k, p, run_file(k, p)) for i, k, _, p in figure_runs(w.fig)],
+        runs=lambda w: [(i, k, p, S.run_table(k, p)) for i, k, p in S.figure_runs(FIGURES[w.fig], RUNS)],
     log: "results/logs/figures/{fig}.log"
     script: "../scripts/figure.py"
 

@@ -3,7 +3,6 @@ raised, so that the rest of the graph completes and the figures show where the r
 With resources.ranks > 1 the case runs under mpirun through the solver's CLI; this process
 then must not initialise MPI itself (an MPI singleton cannot launch mpirun), so the solver is
 imported only where it is used."""
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -20,8 +19,7 @@ if ranks > 1:
     cmd = [*snakemake.params.mpirun.split(), "-n", str(ranks), sys.executable, "-m", "solver",
            "phasefield", "--config", str(case_file), "--out", str(out), "--mesh", snakemake.input.mesh]
     print(" ".join(cmd), flush=True)
-    env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_COMM", "PMIX_", "OMPI_MCA_ess"))}
-    rc = subprocess.call(cmd, stdout=log, stderr=log, env=env)
+    rc = subprocess.call(cmd, stdout=log, stderr=log)
     if rc == 2 or not Path(snakemake.output.sidecar).exists():   # invalid input or crash
         from solver.pfrun import record_invalid
 
