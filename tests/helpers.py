@@ -47,3 +47,58 @@ def tada_griffith(sigma, a, width, mat):
     alpha = 2.0 * a / width
     F = (1 - 0.025 * alpha ** 2 + 0.06 * alpha ** 4) * np.sqrt(1.0 / np.cos(np.pi * alpha / 2))
     return np.pi * sigma ** 2 * a * (1 - mat.nu ** 2) / mat.youngs_modulus * F ** 2
+
+
+def griffith_onset(tmpdir, eps, ratios, model="drucker-prager", precrack="geometric",
+                   ell=5.0, eta=1e-2, h_over_eps=0.2, progress=None):
+    """When does a phase-field pre-crack start to run? Quarter of an 8 mm × 8 mm plane-strain
+    strip with a centre crack 2a = 2 mm under a dead nominal traction σ, neo-Hookean μ = 1 MPa,
+    ν = 0.3, G_c = 1e-3 N/mm, σ_hs = 1.5σ_ts with the material length 3G_cE/(8σ_ts²) = ell·ε,
+    h = h_over_eps·ε along the growth path; model "drucker-prager" (strength-based) or "none"
+    (classical AT1); precrack "geometric" (the clean cut) or "profiled" (the cut with its AT1
+    damage profile, z = 0 within h of it). σ is raised so that Tada's G of the cut takes the
+    values `ratios`·G_c in turn. Under dead load the crack runs through the strip at the first
+    step past its onset (it does not converge, or its broken tip moves by more than 2h).
+    Returns (last G/G_c reached without running, first G/G_c at which it ran, the crack's
+    discrete toughness G_c (1 + 3h/(8ε)) for AT1 else G_c, N/mm)."""
+    from solver.elasticity import Dirichlet, Traction
+    from solver.errors import SolveError
+    from solver.materials import NeoHookean
+    from solver.nucleation import ClassicalAT1, DruckerPragerNucleation, Strength
+    from solver.phasefield import PhaseFieldSolver
+
+    a, Gc, width = 1.0, 1e-3, 8.0
+    h = h_over_eps * eps
+    mat = NeoHookean(mu=1.0, nu=0.3)
+    _, dom = layer_domain(tmpdir, D=width, H=width, crack="horizontal", a=a, h_tip=h, h_max=0.5,
+                          r_tip=0.2, refine_paths=((0.0, 0.0, a + 0.6, 0.0, h),))
+    if model == "none":
+        nuc = ClassicalAT1(Gc, eps, h)
+        toughness = nuc.effective_toughness
+    else:
+        sts = np.sqrt(3 * Gc * mat.youngs_modulus / (8 * ell * eps))
+        nuc = DruckerPragerNucleation(mat, Strength.from_values(sts, sigma_hs=1.5 * sts), Gc, eps, h)
+        toughness = Gc
+    sig_c = np.sqrt(Gc / tada_griffith(1.0, a, width, mat))
+    pf = PhaseFieldSolver(dom, mat, nuc, [Dirichlet("sym_x", 0), Dirichlet("sym_y", 1)],
+                          tractions=[Traction("top", (0.0, 1.0))], switch="lagged", eta=eta)
+    if precrack == "profiled":
+        pf.set_z(pf.crack_band([(0.0, 0.0, a, 0.0)]))
+    tip = pf.broken_extent()[0] if precrack == "profiled" else a
+    last = ran = None
+    try:
+        for g in ratios:
+            try:
+                pf.solve(np.sqrt(g) * sig_c)
+            except SolveError:
+                ran = g
+                break
+            if pf.broken_extent()[0] - tip > 2 * h:
+                ran = g
+                break
+            last = g
+            if progress:
+                progress(f"eps {eps}: G/Gc = {g:.2f} holds, min z {pf.min_z():.3f}")
+    finally:
+        pf.destroy()
+    return last, ran, toughness

@@ -106,3 +106,23 @@ def test_failed_step_is_reported_and_state_kept():
     assert err.value.last_load == pytest.approx(s.current_load)
     assert s.current_load > -1.0
     assert np.isfinite(s.reaction("top", 1))
+
+
+def test_newton_that_stops_improving_gives_up_early():
+    """The convergence test declares divergence after STALL_ITERATIONS iterations without a new
+    smallest |F| (instead of running on to max_it), and keeps iterating while |F| falls."""
+    from petsc4py import PETSc
+
+    from solver.elasticity import STALL_ITERATIONS
+
+    s = HyperelasticSolver(rectangle_domain(nx=2, ny=2), NeoHookean(nu=0.3), "p1",
+                           [Dirichlet("left", 0), Dirichlet("bottom", 1)], max_iterations=50)
+    R = PETSc.SNES.ConvergedReason
+    assert s._converged(s.snes, 0, (1.0, 0.0, 1.0)) == R.ITERATING
+    for it in range(1, STALL_ITERATIONS):                  # |F| above its best: still trying
+        assert s._converged(s.snes, it, (1.0, 1e-2, 2.0)) == R.ITERATING
+    assert s._converged(s.snes, STALL_ITERATIONS, (1.0, 1e-2, 2.0)) == R.DIVERGED_DTOL
+    assert s._converged(s.snes, 0, (1.0, 0.0, 1.0)) == R.ITERATING
+    for it in range(1, 3 * STALL_ITERATIONS):              # slowly falling |F|: never gives up
+        assert s._converged(s.snes, it, (1.0, 1e-2, 1.0 - 0.01 * it)) == R.ITERATING
+    s.destroy()

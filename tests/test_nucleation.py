@@ -1,8 +1,8 @@
 """The Drucker–Prager driving force (physics.md §5): exact points, signs, strength input."""
 
-
 import numpy as np
 import pytest
+from scipy.optimize import brentq
 
 from solver.errors import InputError
 from solver.materials import LinearElastic, NeoHookean, PowerLawI1
@@ -109,3 +109,24 @@ def test_strength_scatter_patches_and_fields():
         ref = DruckerPragerNucleation(mat, Strength(0.24, base.strength.sigma_hs * fac[c]), 0.075, 0.02, 0.004)
         for name in ("delta", "beta1", "beta2", "W_hs", "constant"):
             assert getattr(sc, name).x.array[c] == pytest.approx(getattr(ref, name), rel=1e-12)
+
+
+def test_classical_at1_has_no_strength_surface():
+    """ClassicalAT1: damage starts where W = 3G_c/(16ε) in any stress state (uniaxial and
+    hydrostatic alike), δ = 1, discrete toughness G_c (1 + 3h/(8ε)); bad values are named."""
+    from solver.nucleation import ClassicalAT1
+
+    mat = NeoHookean(mu=1.0, nu=0.45)
+    model = ClassicalAT1(Gc=0.05, eps=0.02, h=0.004)
+    assert model.delta == 1.0
+    assert model.effective_toughness == pytest.approx(0.05 * (1 + 3 * 0.004 / (8 * 0.02)), rel=1e-14)
+    threshold = 3 * 0.05 / (16 * 0.02)
+    for state_of in (uniaxial_state, hydrostatic_state):
+        sigma = brentq(lambda s: float(energy_principal(mat, state_of(mat, s))) - threshold, 1e-3, 10.0)
+        def drive(stress):
+            st = state_of(mat, stress)
+            return model.driving(nominal_stresses(mat, st), 1.0, float(energy_principal(mat, st)))
+        assert abs(drive(sigma)) < 1e-12
+        assert drive(0.95 * sigma) < 0 < drive(1.05 * sigma)
+    with pytest.raises(InputError, match="eps"):
+        ClassicalAT1(Gc=0.05, eps=0.0, h=0.004)

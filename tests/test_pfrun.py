@@ -33,6 +33,11 @@ SHORT = {"geometry": {"crack": "cross", "a": 0.1, "D": 4.0, "H": 1.0},
     ({"solver": {"time_limit": 0}}, "solver.time_limit"),
     ({"geometry": {"precrack": "slit"}}, "geometry.precrack"),
     ({"geometry": {"precrack": "band", "crack": "cross-near-plate", "d": 0.3}}, "geometry.precrack"),
+    ({"geometry": {"precrack": "profiled", "crack": "none", "refine": [[0, 0, 1, 0]]}}, "geometry.precrack"),
+    ({"fracture": {"nucleation": "mohr-coulomb"}}, "fracture.nucleation"),
+    ({"stop": {"arm_growth": 0.2}, "geometry": {"path_length": 0.2}}, "geometry.path_length"),
+    ({"stop": {"arm_growth": -0.1}}, "stop.arm_growth"),
+    ({"fracture": {"nucleation": "none", "sigma_hs_scatter": {}}}, "fracture.sigma_hs_scatter"),
 ])
 def test_bad_phasefield_input(change, key):
     case = {**SHORT, **{k: {**SHORT.get(k, {}), **v} if isinstance(v, dict) else v
@@ -188,20 +193,21 @@ def test_band_precrack_is_a_held_z0_band_that_softens_like_the_cut(tmp_path):
     never healed; with a small residual bulk stiffness (η_κ = 1e-5) the layer is about as soft
     as with the geometric cut (measured −9.6 % at λ = 1.005: the band is the wider crack).
     With the default η_κ = η = 0.01 the broken band keeps a bulk modulus η_κ κ ≈ 10 μ at
-    ν = 0.4995 and the layer is 44 % stiffer (README: "Known limitations")."""
+    ν = 0.4995 and the layer is 44 % stiffer (README: "Known limitations"). precrack: profiled
+    keeps the cut and puts the same band on it."""
     case = {"geometry": {"crack": "cross", "a": 0.1, "D": 10.0, "H": 1.0},
             "material": {"nu": 0.4995},
             "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "eps": 0.02, "h_over_eps": 0.33,
                          "eta_kappa": 1e-5},
             "stretches": {"values": [1.005]}, "output": {"fields": False, "picture": False}}
     force = {}
-    for pre in ("geometric", "band"):
+    for pre in ("geometric", "band", "profiled"):
         case["geometry"]["precrack"] = pre
         side = run_phasefield(case, tmp_path / pre, progress=None)
         assert side["status"] == "ok", side["stopped"]
         hist = pd.read_csv(tmp_path / pre / "history.csv")
         force[pre] = hist.force.iloc[-1]
-        if pre == "band":
+        if pre != "geometric":
             snap = np.load(tmp_path / pre / "snapshot.npz")
             X, z = snap["X"], snap["z"]
             on_arms = ((X[:, 1] < 1e-9) & (X[:, 0] <= 0.1)) | ((X[:, 0] < 1e-9) & (X[:, 1] <= 0.1))
@@ -209,3 +215,21 @@ def test_band_precrack_is_a_held_z0_band_that_softens_like_the_cut(tmp_path):
             assert z[np.linalg.norm(X, axis=1) > 0.2].min() > 0.99
             assert hist.growth_H.iloc[-1] == 0 and hist.growth_V.iloc[-1] == 0
     assert force["band"] == pytest.approx(force["geometric"], rel=0.12)
+    # cut + band is the softest of the three (measured 2.66 against 3.11 and 2.81 N/mm): the
+    # profile lengthens this short crack (a = 5ε) by about ε
+    assert force["profiled"] < min(force["band"], force["geometric"])
+    assert force["profiled"] == pytest.approx(force["geometric"], rel=0.16)
+
+
+def test_refined_path_reaches_past_the_awaited_growth():
+    """The refined growth paths are 2a long, or arm_growth + 5ε when the run waits for a longer
+    growth (a tip that reached the coarse mesh at the end of a 2a path stalled Newton)."""
+    from solver.pfrun import default_path_length, layer_geometry, resolve_phasefield
+
+    cfg = resolve_phasefield({**SHORT, "geometry": {"crack": "cross", "a": 0.1, "D": 4.0, "H": 1.0},
+                              "fracture": {"eps": 0.02}, "stop": {"arm_growth": 0.2}})
+    assert default_path_length(cfg) == pytest.approx(0.3)
+    paths = layer_geometry(cfg).refine_paths
+    assert max(np.hypot(x1 - x0, y1 - y0) for x0, y0, x1, y1, _ in paths) == pytest.approx(0.3, rel=1e-3)
+    cfg["stop"]["arm_growth"] = 0.05
+    assert default_path_length(cfg) == pytest.approx(0.2)

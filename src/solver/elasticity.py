@@ -69,6 +69,9 @@ class WeightedMeasure:
         return (integrand * self.weight) * self.measure
 
 
+STALL_ITERATIONS = 10   # Newton gives up after this many iterations without a new best |F|
+
+
 class HyperelasticSolver:
     """Stationary point of Π(u[, p]) = ∫ W dX − ∫ T·u dS under Dirichlet conditions.
 
@@ -76,6 +79,7 @@ class HyperelasticSolver:
     phase field that the caller updates between solves); `tension_only`, `ln_floor`: see
     `materials.Material.energy`. `inversion_mask`: a UFL expression; det F ≤ 0 is rejected
     only at quadrature points where it is > 0 (e.g. where the material is not broken).
+    `linesearch`: PETSc's Newton line search (bt: backtracking on |F|; l2: secant on |F|²).
 
     `axisymmetric`: x = r, y = z (see the module docstring); then `hoop` is λ_θ = 1 + u_r/r
     (else None: plane strain), `dx` and `ds` are weighted by r, and energies and reactions
@@ -84,7 +88,7 @@ class HyperelasticSolver:
     def __init__(self, domain, material, formulation="mixed", dirichlet=(), tractions=(),
                  quadrature_degree=None, rtol=1e-10, atol=1e-10, max_iterations=25,
                  petsc_prefix="hyper_", degradation=(1.0, 1.0), tension_only=False,
-                 ln_floor=None, inversion_mask=None, axisymmetric=False):
+                 ln_floor=None, inversion_mask=None, axisymmetric=False, linesearch="bt"):
         if formulation not in FORMULATIONS:
             raise InputError("formulation", formulation, f"must be one of {FORMULATIONS}")
         self.domain, self.material, self.formulation = domain, material, formulation
@@ -162,7 +166,7 @@ class HyperelasticSolver:
         # faster than LU here with identical results
         self.snes = assembly.make_snes(
             self.comm, petsc_prefix,
-            {"snes_type": "newtonls", "snes_linesearch_type": "bt", "ksp_type": "preonly",
+            {"snes_type": "newtonls", "snes_linesearch_type": linesearch, "ksp_type": "preonly",
              "pc_type": "cholesky", "pc_factor_mat_solver_type": "mumps"},
             self._assemble_residual, self.b, self._assemble_jacobian, self.A)
         self.snes.setTolerances(rtol=rtol, atol=atol, stol=0.0, max_it=max_iterations)
@@ -195,21 +199,30 @@ class HyperelasticSolver:
 
     def _converged(self, snes, it, norms):
         """Converged when |F| <= rtol·|F_0| of this step or <= atol·|F| of the very first
-        step (the residual scale of the problem): the predictor makes |F_0| small already."""
+        step (the residual scale of the problem): the predictor makes |F_0| small already.
+        Diverged after max_it, or after STALL_ITERATIONS without a new smallest |F|."""
         xnorm, gnorm, fnorm = norms
         if not np.isfinite(fnorm):
             return PETSc.SNES.ConvergedReason.DIVERGED_FNORM_NAN
         rtol, atol, _, max_it = snes.getTolerances()
         if it == 0:
             self._f0 = fnorm
+            self._best = (fnorm, 0)
             if self._r0 is None:
                 self._r0 = fnorm if fnorm > 0 else 1.0
+        elif fnorm < self._best[0]:
+            self._best = (fnorm, it)
         if fnorm <= atol * self._r0 or (it > 0 and fnorm <= rtol * self._f0):
             return PETSc.SNES.ConvergedReason.CONVERGED_FNORM_ABS
         if it > 0 and gnorm <= 1e-13 * xnorm:   # round-off floor: Newton cannot move x
             return PETSc.SNES.ConvergedReason.CONVERGED_SNORM_RELATIVE
         if it >= max_it:
             return PETSc.SNES.ConvergedReason.DIVERGED_MAX_IT
+        if it - self._best[1] >= STALL_ITERATIONS:
+            # no iterate in the last STALL_ITERATIONS beat the best |F|: Newton has lost its way
+            # (seen after a z update where the l2 line search accepted ever larger |F|), so give
+            # up now instead of at max_it and let the caller cut back
+            return PETSc.SNES.ConvergedReason.DIVERGED_DTOL
         return PETSc.SNES.ConvergedReason.ITERATING
 
     # ---------------------------------------------------------------- solving
@@ -259,7 +272,9 @@ class HyperelasticSolver:
             if reason > 0 and not min_J > 0:
                 why = f"Newton converged to an inverted state (min det F = {min_J:.3g})"
             else:
-                why = f"Newton did not converge ({_reason_name(reason)}, {its} iterations)"
+                what = (f"no new smallest |F| in the last {STALL_ITERATIONS}"
+                        if reason == PETSc.SNES.ConvergedReason.DIVERGED_DTOL else _reason_name(reason))
+                why = f"Newton did not converge ({what}, {its} iterations)"
                 if not min_J > 0:
                     why += f"; its last trial state was inverted (min det F = {min_J:.3g})"
             raise SolveError(why, last_load=self.current_load)

@@ -151,6 +151,36 @@ class DruckerPragerNucleation:
         return {**out, "W_hs": self.W_hs, "delta": self.delta, "beta1": self.beta1, "beta2": self.beta2}
 
 
+class ClassicalAT1:
+    """The classical AT1 phase field, without a strength surface: c_e = 0 and δ = 1, so that
+    (3/4) Div[ε G_c ∇z] = 2 z W − (3/8) G_c/ε. Damage starts wherever W > 3G_c/(16ε), whatever
+    the stress state; its discrete crack energy per unit length is G_c (1 + 3h/(8ε)) (Bourdin),
+    the reference against which the nucleation term is checked. G_c in N/mm, ε, h in mm."""
+
+    delta = 1.0
+
+    def __init__(self, Gc, eps, h):
+        for key, value in (("Gc", Gc), ("eps", eps), ("h", h)):
+            if not value > 0:
+                raise InputError(key, value, "must be > 0 (N/mm, mm)")
+        self.Gc, self.eps, self.h = Gc, eps, h
+        self.constant = 3.0 * Gc / (8.0 * eps)
+
+    compression_switch = staticmethod(DruckerPragerNucleation.compression_switch)
+
+    @property
+    def effective_toughness(self):
+        """G_c (1 + 3h/(8ε)), N/mm: the toughness the discretised AT1 crack actually has."""
+        return self.Gc * (1.0 + 3.0 * self.h / (8.0 * self.eps))
+
+    def driving(self, s, z, W, switch=None):
+        """2zW − (3/8)G_c/ε (the stresses s and the switch are not used)."""
+        return 2.0 * z * W - self.constant
+
+    def describe(self):
+        return {"model": "AT1", "Gc": self.Gc, "eps": self.eps, "h": self.h, "delta": 1.0}
+
+
 def patch_factors(points, patch, amplitude, seed):
     """Strength factors uniform in [1 − amplitude, 1 + amplitude], one per square patch of side
     `patch` (mm) containing each point (x, y); reproducible from `seed` and independent of the

@@ -31,7 +31,7 @@ from .domain import Domain
 from .errors import InputError, SolveError, TimeLimit
 from .geometry import build_mesh, distance_to_segments
 from .layer import force_factor, layer_conditions
-from .nucleation import DruckerPragerNucleation, Strength, patch_factors
+from .nucleation import ClassicalAT1, DruckerPragerNucleation, Strength, patch_factors
 from .output import atomic_directory, write_json, write_table
 from .phasefield import BROKEN, PhaseFieldSolver, check_options
 from .provenance import versions
@@ -44,7 +44,7 @@ PHASEFIELD_DEFAULTS = {
     "kinematics": "plane-strain",
     "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "sigma_cs": None, "eps": 0.02,
                  "h_over_eps": 0.2, "eta": 1e-2, "eta_kappa": None, "irreversibility": "strict",
-                 "volumetric": "all", "sigma_hs_scatter": None},
+                 "volumetric": "all", "sigma_hs_scatter": None, "nucleation": "drucker-prager"},
     "stretches": {"stop": 1.2, "num": 40, "values": None},
     "stop": {"arm_growth": None},
     "solver": {"tol_z": 1e-4, "max_passes": 200, "acceleration": "anderson", "max_cutbacks": 8,
@@ -54,8 +54,13 @@ PHASEFIELD_DEFAULTS = {
 KINEMATICS = ("plane-strain", "axisymmetric")
 # geometric: the crack is a cut of the mesh (a released symmetry line in the quarter model);
 # band: an uncut mesh with the crack as an initial phase field z = 0 on the crack line (the
-# optimal AT1 profile 1 − (1 − d/2ε)² around it), held by irreversibility
-PRECRACKS = ("geometric", "band")
+# optimal AT1 profile 1 − (1 − d/2ε)² around it), held by irreversibility;
+# profiled: the cut with that profile around it, i.e. a crack whose tip damage zone has already
+# formed (a clean cut must first build it, a barrier of 0.05–0.1 G_c in the Drucker–Prager
+# model and 0.4 G_c in classical AT1: benchmarks/griffith_onset.py)
+PRECRACKS = ("geometric", "band", "profiled")
+# drucker-prager: strength-based nucleation (c_e, δ^ε); none: classical AT1 (c_e = 0, δ = 1)
+NUCLEATION = ("drucker-prager", "none")
 BAND_CRACKS = ("cross", "horizontal", "vertical")
 COLUMNS = ["stretch", "force", "elastic_energy", "dissipated_energy", "extent_x", "extent_y",
            "growth_H", "growth_V", "leading_arm", "min_z", "min_z_x", "min_z_y", "passes", "cutbacks", "wall_time"]
@@ -85,6 +90,11 @@ def resolve_phasefield(given):
     if fr["h_over_eps"] > 0.34:
         raise InputError("fracture.h_over_eps", fr["h_over_eps"], "the element size on the crack paths "
                          "must resolve ε: h/ε <= 1/3 (1/5 recommended)")
+    if fr["nucleation"] not in NUCLEATION:
+        raise InputError("fracture.nucleation", fr["nucleation"], f"one of {', '.join(NUCLEATION)}")
+    if fr["nucleation"] == "none" and fr["sigma_hs_scatter"] is not None:
+        raise InputError("fracture.sigma_hs_scatter", fr["sigma_hs_scatter"],
+                         "a strength scatter needs nucleation: drucker-prager")
     try:
         Strength.from_values(fr["sigma_ts"], sigma_hs=fr["sigma_hs"], sigma_cs=fr["sigma_cs"])
     except InputError as err:
@@ -101,8 +111,8 @@ def resolve_phasefield(given):
             raise InputError("geometry.refine", seg, "segments [x0, y0, x1, y1] in mm")
     if g["precrack"] not in PRECRACKS:
         raise InputError("geometry.precrack", g["precrack"], f"one of {', '.join(PRECRACKS)}")
-    if g["precrack"] == "band" and g["crack"] not in BAND_CRACKS:
-        raise InputError("geometry.precrack", "band", f"an initial z = 0 band is for the "
+    if g["precrack"] != "geometric" and g["crack"] not in BAND_CRACKS:
+        raise InputError("geometry.precrack", g["precrack"], f"an initial z = 0 band is for the "
                          f"quarter-model cracks {', '.join(BAND_CRACKS)}, not {g['crack']!r}")
     if g["crack"] == "none" and not g["refine"]:
         raise InputError("geometry.refine", None, "a layer without pre-crack needs the segments "
@@ -110,6 +120,13 @@ def resolve_phasefield(given):
     if g["crack"] != "none" and not fr["eps"] < g["a"]:
         raise InputError("fracture.eps", fr["eps"], f"ε must be below the arm length a = {g['a']:g} mm "
                          "so that the pre-crack grows by Griffith")
+    cfgmod.check_number(cfg, "geometry.path_length", positive=True, optional=True)
+    cfgmod.check_number(cfg, "stop.arm_growth", positive=True, optional=True)
+    growth, L = cfg["stop"]["arm_growth"], g["path_length"]
+    if growth is not None and L is not None and L < growth + 2.0 * fr["eps"]:
+        raise InputError("geometry.path_length", L, f"the refined path must reach past the arm "
+                         f"growth the run waits for: at least stop.arm_growth + 2ε = "
+                         f"{growth + 2.0 * fr['eps']:g} mm")
     jc = {k: v for k, v in cfg.items() if k in ("geometry", "material", "formulation", "stretches")}
     jc = copy.deepcopy(jc)
     jc["geometry"].pop("path_length")
@@ -131,17 +148,25 @@ def crack_segments(cfg):
             "horizontal": [(0.0, 0.0, g["a"], 0.0)], "vertical": [(0.0, 0.0, 0.0, g["a"])]}.get(g["crack"], [])
 
 
+def default_path_length(cfg):
+    """Length of the refined growth paths beyond each tip, mm: 2a, or longer when the run is
+    to stop at an arm growth: that growth plus 5ε, for the damage zone ahead of the broken tip
+    (a crack that reached the end of the path stalled Newton in the coarse mesh there)."""
+    growth = cfg["stop"]["arm_growth"]
+    return max(2.0 * cfg["geometry"]["a"], (growth or 0.0) + 5.0 * cfg["fracture"]["eps"])
+
+
 def layer_geometry(cfg):
     """The layer geometry refined to h = (h/ε)·ε along both possible growth paths (and, for a
-    band pre-crack, along the uncut crack lines too)."""
+    band or profiled pre-crack, along the crack lines too)."""
     from .geometry import LayerGeometry
 
     g = dict(cfg["geometry"])
     fr = cfg["fracture"]
     h = fr["h_over_eps"] * fr["eps"]
-    L = g.pop("path_length") or 2.0 * g["a"]
+    L = g.pop("path_length") or default_path_length(cfg)
     extra = g.pop("refine") or ()
-    band = g.pop("precrack") == "band"
+    precrack = g.pop("precrack")
     base = LayerGeometry(**{**g, "h_tip": h})
     paths = []
     for tip in base.tips():
@@ -152,8 +177,9 @@ def layer_geometry(cfg):
         y1 = min(max(y + L * ty, ymin + h), ymax - h)
         paths.append((x, y, x1, y1, h))
     paths += [(*map(float, seg), h) for seg in extra]
-    if band:
+    if precrack != "geometric":       # the initial phase field needs h along the crack lines
         paths = [(*seg, h) for seg in crack_segments(cfg)] + paths
+    if precrack == "band":
         g["crack"] = "none"
     return LayerGeometry(**{**g, "h_tip": h, "refine_paths": tuple(paths)})
 
@@ -192,9 +218,11 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
         if h > fr["eps"] / 2.0:
             raise InputError("fracture.eps", fr["eps"], f"the mesh on the crack paths has h = {h:.3g} mm, "
                              f"which does not resolve ε (need h <= ε/2; refine or raise ε)")
-        nuc = DruckerPragerNucleation(mat, Strength.from_values(fr["sigma_ts"], sigma_hs=fr["sigma_hs"],
-                                                                sigma_cs=fr["sigma_cs"]),
-                                      fr["Gc"], fr["eps"], h)
+        if fr["nucleation"] == "none":
+            nuc = ClassicalAT1(fr["Gc"], fr["eps"], h)
+        else:
+            nuc = DruckerPragerNucleation(mat, Strength.from_values(
+                fr["sigma_ts"], sigma_hs=fr["sigma_hs"], sigma_cs=fr["sigma_cs"]), fr["Gc"], fr["eps"], h)
         if fr["sigma_hs_scatter"] is not None:
             scat = fr["sigma_hs_scatter"]
             V0 = C.functionspace(domain.mesh, "DG", 0)
@@ -223,7 +251,7 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
                 progress(f"resuming from the checkpoint at λ = {1.0 + load:.4f} ({len(rows)} steps done)")
         a = 0.0 if cfg["geometry"]["crack"] == "none" else cfg["geometry"]["a"]
         crack_a = (a, a)
-        if cfg["geometry"]["precrack"] == "band":
+        if cfg["geometry"]["precrack"] != "geometric":
             # growth is measured from the band's own broken extent (its core reaches a + h)
             band = pf.crack_band(crack_segments(cfg))
             if resumed is None:

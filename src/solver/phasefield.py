@@ -9,7 +9,9 @@ and the z-equation with the nucleation driving force c_e (solver.nucleation):
     (3/4) Div[ε δ^ε G_c ∇z] = 2 z W − c_e − (3/8) δ^ε G_c/ε,   0 ≤ z ≤ z_prev.
 
 Each load step is solved by staggered alternate minimisation: u by Newton at fixed z (the
-elasticity solver with degraded W), z by PETSc's bound-constrained Newton (`vinewtonrsls`) at
+elasticity solver with degraded W; the l2 line search, because after a z update that opens the
+crack further the backtracking one takes many short steps: the Fig. 3(a) ν = 0.4995 run grew
+its arm by a in 159 s instead of 249 s), z by PETSc's bound-constrained Newton (`vinewtonrsls`) at
 fixed u, until z stops changing. Irreversibility is strict (z ≤ z of the last step) by default;
 "threshold" freezes only where z ≤ 0.05, as the group's own codes do.
 
@@ -90,7 +92,8 @@ class PhaseFieldSolver:
                                           degradation=(z ** 2 + eta, z ** 2 + eta_kappa),
                                           tension_only=tension_only, ln_floor=ln_floor,
                                           inversion_mask=z - BROKEN,
-                                          petsc_prefix="pf_u_", **elastic_options)
+                                          petsc_prefix="pf_u_",
+                                          **{"linesearch": "l2", **elastic_options})
         el = self.elastic
         dx = el.dx
 
@@ -200,7 +203,7 @@ class PhaseFieldSolver:
                     its = self.elastic.solve(t)
                     self.z_u.x.array[:] = self.z.x.array
                     return its
-                except SolveError:
+                except SolveError as err:
                     step = self.comm.allreduce(float(np.abs(self.z.x.array[:n] - self.z_u.x.array[:n])
                                                      .max(initial=0.0)), op=MPI.MAX)
                     if attempt == self.max_z_halvings or step == 0.0:
@@ -208,7 +211,7 @@ class PhaseFieldSolver:
                     self.z.x.array[:] = 0.5 * (self.z.x.array + self.z_u.x.array)
                     self.z.x.scatter_forward()
                     self.stats["z_halvings"] += 1
-                    log.debug("λ−1 = %.6g: u failed after a z update of %.3g; halved", t, step)
+                    log.debug("λ−1 = %.6g: u failed after a z update of %.3g (%s); halved", t, step, err)
                     if accel is not None:
                         accel.reset()
         finally:
@@ -222,15 +225,17 @@ class PhaseFieldSolver:
             if self.deadline is not None and time.perf_counter() > self.deadline:
                 raise TimeLimit(f"wall-time limit reached in pass {k} of the step to λ−1 = {t:.5g}",
                                 self.current_load)
-            self.stats["u_newton"] += self._solve_u(t, accel)
+            u_its = self._solve_u(t, accel)
+            self.stats["u_newton"] += u_its
             z_old = self.z.x.array.copy()
-            self._solve_z()
+            z_its = self._solve_z()
             change = self.comm.allreduce(float(np.abs(self.z.x.array[:n] - z_old[:n]).max(initial=0.0)),
                                          op=MPI.MAX)
             if log.isEnabledFor(logging.DEBUG):
                 i = int(np.argmax(np.abs(self.z.x.array[:n] - z_old[:n]))) if n else 0
-                log.debug("λ−1 = %.6g pass %d: max|Δz| = %.3g at (%.4f, %.4f), min z = %.4f",
-                          t, k, change, *self.coords[i], self.z.x.array.min())
+                log.debug("λ−1 = %.6g pass %d: max|Δz| = %.3g at (%.4f, %.4f), min z = %.4f "
+                          "(Newton u %d, z %d)", t, k, change, *self.coords[i], self.z.x.array.min(),
+                          u_its, z_its)
             self._attempt_extent = tuple(map(max, self._attempt_extent, self.broken_extent()))
             if change < self.tol_z:
                 return k
