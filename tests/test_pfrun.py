@@ -223,7 +223,7 @@ def test_band_precrack_is_a_held_z0_band_that_softens_like_the_cut(tmp_path):
 
 def test_refined_path_reaches_past_the_awaited_growth():
     """The refined growth paths are 2a long, or arm_growth + 5ε when the run waits for a longer
-    growth (a tip that reached the coarse mesh at the end of a 2a path stalled Newton)."""
+    growth (the damage zone ahead of the tip must stay on the mesh that resolves ε)."""
     from solver.pfrun import default_path_length, layer_geometry, resolve_phasefield
 
     cfg = resolve_phasefield({**SHORT, "geometry": {"crack": "cross", "a": 0.1, "D": 4.0, "H": 1.0},

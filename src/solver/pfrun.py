@@ -150,8 +150,8 @@ def crack_segments(cfg):
 
 def default_path_length(cfg):
     """Length of the refined growth paths beyond each tip, mm: 2a, or longer when the run is
-    to stop at an arm growth: that growth plus 5ε, for the damage zone ahead of the broken tip
-    (a crack that reached the end of the path stalled Newton in the coarse mesh there)."""
+    to stop at an arm growth: that growth plus 5ε, so that the damage zone ahead of the broken
+    tip stays on the mesh that resolves ε until the run stops."""
     growth = cfg["stop"]["arm_growth"]
     return max(2.0 * cfg["geometry"]["a"], (growth or 0.0) + 5.0 * cfg["fracture"]["eps"])
 
