@@ -26,7 +26,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 from helpers import griffith_onset  # noqa: E402
 
-FIELDS = ["model", "precrack", "eps", "eps_over_a", "ell_over_eps", "eta", "h", "G_last_held",
+FIELDS = ["model", "precrack", "eps", "eps_over_a", "ell_over_eps", "eta", "h", "run_over_h", "G_last_held",
           "G_ran", "reference_toughness_over_Gc", "wall_time_s", "date"]
 
 
@@ -38,17 +38,21 @@ def main():
     ap.add_argument("--ell", type=float, default=5.0, help="material length / ε (default 5)")
     ap.add_argument("--eta", type=float, default=1e-2, help="residual stiffness η (default 0.01)")
     ap.add_argument("--start", type=float, default=0.9, help="first G/G_c of the 0.01 steps")
+    ap.add_argument("--run", type=float, default=2.0, help="growth that counts as running, in "
+                    "units of h (default 2)")
     args = ap.parse_args()
     out = ROOT / "benchmarks" / "results" / "griffith_onset.csv"
-    ratios = [0.25, 0.5, 0.7, 0.8] + list(np.round(np.arange(args.start, 1.8, 0.01), 4))
+    steps = list(np.round(np.arange(args.start, 1.8, 0.01), 4))
+    ratios = [g for g in (0.25, 0.5, 0.7) if g < steps[0]] + steps
     for eps in args.eps:
         t0 = time.perf_counter()
         with tempfile.TemporaryDirectory() as tmp:
             last, ran, tough = griffith_onset(Path(tmp), eps, ratios, args.model, args.precrack,
-                                              args.ell, args.eta, progress=print)
+                                              args.ell, args.eta, run_length=args.run * eps / 5,
+                                              progress=print)
         row = {"model": args.model, "precrack": args.precrack, "eps": eps, "eps_over_a": eps,
                "ell_over_eps": args.ell if args.model != "none" else "", "eta": args.eta,
-               "h": eps / 5, "G_last_held": last, "G_ran": ran,
+               "h": eps / 5, "run_over_h": args.run, "G_last_held": last, "G_ran": ran,
                "reference_toughness_over_Gc": round(tough / 1e-3, 4),
                "wall_time_s": round(time.perf_counter() - t0, 1), "date": time.strftime("%Y-%m-%d")}
         print(row, flush=True)

@@ -50,7 +50,7 @@ def tada_griffith(sigma, a, width, mat):
 
 
 def griffith_onset(tmpdir, eps, ratios, model="drucker-prager", precrack="geometric",
-                   ell=5.0, eta=1e-2, h_over_eps=0.2, progress=None):
+                   ell=5.0, eta=1e-2, h_over_eps=0.2, run_length=None, progress=None):
     """When does a phase-field pre-crack start to run? Quarter of an 8 mm × 8 mm plane-strain
     strip with a centre crack 2a = 2 mm under a dead nominal traction σ, neo-Hookean μ = 1 MPa,
     ν = 0.3, G_c = 1e-3 N/mm, σ_hs = 1.5σ_ts with the material length 3G_cE/(8σ_ts²) = ell·ε,
@@ -58,7 +58,8 @@ def griffith_onset(tmpdir, eps, ratios, model="drucker-prager", precrack="geomet
     (classical AT1); precrack "geometric" (the clean cut) or "profiled" (the cut with its AT1
     damage profile, z = 0 within h of it). σ is raised so that Tada's G of the cut takes the
     values `ratios`·G_c in turn. Under dead load the crack runs through the strip at the first
-    step past its onset (it does not converge, or its broken tip moves by more than 2h).
+    step past its onset (it does not converge, or its broken tip moves by more than
+    `run_length`, mm, default 2h).
     Returns (last G/G_c reached without running, first G/G_c at which it ran, the crack's
     discrete toughness G_c (1 + 3h/(8ε)) for AT1 else G_c, N/mm)."""
     from solver.elasticity import Dirichlet, Traction
@@ -93,7 +94,7 @@ def griffith_onset(tmpdir, eps, ratios, model="drucker-prager", precrack="geomet
             except SolveError:
                 ran = g
                 break
-            if pf.broken_extent()[0] - tip > 2 * h:
+            if pf.broken_extent()[0] - tip > (2 * h if run_length is None else run_length):
                 ran = g
                 break
             last = g
