@@ -49,30 +49,24 @@ def tada_griffith(sigma, a, width, mat):
     return np.pi * sigma ** 2 * a * (1 - mat.nu ** 2) / mat.youngs_modulus * F ** 2
 
 
-def griffith_onset(tmpdir, eps, ratios, model="drucker-prager", precrack="geometric",
-                   ell=5.0, eta=1e-2, h_over_eps=0.2, run_length=None, progress=None):
-    """When does a phase-field pre-crack start to run? Quarter of an 8 mm × 8 mm plane-strain
-    strip with a centre crack 2a = 2 mm under a dead nominal traction σ, neo-Hookean μ = 1 MPa,
-    ν = 0.3, G_c = 1e-3 N/mm, σ_hs = 1.5σ_ts with the material length 3G_cE/(8σ_ts²) = ell·ε,
-    h = h_over_eps·ε along the growth path; model "drucker-prager" (strength-based) or "none"
-    (classical AT1); precrack "geometric" (the clean cut) or "profiled" (the cut with its AT1
-    damage profile, z = 0 within h of it). σ is raised so that Tada's G of the cut takes the
-    values `ratios`·G_c in turn. Under dead load the crack runs through the strip at the first
-    step past its onset (it does not converge, or its broken tip moves by more than
-    `run_length`, mm, default 2h).
-    Returns (last G/G_c reached without running, first G/G_c at which it ran, the crack's
-    discrete toughness G_c (1 + 3h/(8ε)) for AT1 else G_c, N/mm)."""
+def cracked_strip(tmpdir, eps, width=8.0, path=(0.0, 1.6), model="drucker-prager", ell=5.0,
+                  h_over_eps=0.2, **pf_options):
+    """(PhaseFieldSolver, Griffith traction σ_c in MPa, crack toughness N/mm) of the quarter of
+    a width × width mm plane-strain strip with a centre crack 2a = 2 mm under a dead nominal
+    traction (load t = σ on the top edge): neo-Hookean μ = 1 MPa, ν = 0.3, G_c = 1e-3 N/mm,
+    h = h_over_eps·ε on the crack line x ∈ `path`. model "drucker-prager": strength-based,
+    σ_hs = 1.5σ_ts, material length 3G_cE/(8σ_ts²) = ell·ε, toughness G_c; "none": classical
+    AT1, toughness G_c (1 + 3h/(8ε)). σ_c makes Tada's G of the cut equal to G_c."""
     from solver.elasticity import Dirichlet, Traction
-    from solver.errors import SolveError
     from solver.materials import NeoHookean
     from solver.nucleation import ClassicalAT1, DruckerPragerNucleation, Strength
     from solver.phasefield import PhaseFieldSolver
 
-    a, Gc, width = 1.0, 1e-3, 8.0
+    a, Gc = 1.0, 1e-3
     h = h_over_eps * eps
     mat = NeoHookean(mu=1.0, nu=0.3)
     _, dom = layer_domain(tmpdir, D=width, H=width, crack="horizontal", a=a, h_tip=h, h_max=0.5,
-                          r_tip=0.2, refine_paths=((0.0, 0.0, a + 0.6, 0.0, h),))
+                          r_tip=0.2, refine_paths=((path[0], 0.0, path[1], 0.0, h),))
     if model == "none":
         nuc = ClassicalAT1(Gc, eps, h)
         toughness = nuc.effective_toughness
@@ -80,9 +74,26 @@ def griffith_onset(tmpdir, eps, ratios, model="drucker-prager", precrack="geomet
         sts = np.sqrt(3 * Gc * mat.youngs_modulus / (8 * ell * eps))
         nuc = DruckerPragerNucleation(mat, Strength.from_values(sts, sigma_hs=1.5 * sts), Gc, eps, h)
         toughness = Gc
-    sig_c = np.sqrt(Gc / tada_griffith(1.0, a, width, mat))
     pf = PhaseFieldSolver(dom, mat, nuc, [Dirichlet("sym_x", 0), Dirichlet("sym_y", 1)],
-                          tractions=[Traction("top", (0.0, 1.0))], switch="lagged", eta=eta)
+                          tractions=[Traction("top", (0.0, 1.0))], **pf_options)
+    return pf, np.sqrt(Gc / tada_griffith(1.0, a, width, mat)), toughness
+
+
+def griffith_onset(tmpdir, eps, ratios, model="drucker-prager", precrack="geometric",
+                   ell=5.0, eta=1e-2, h_over_eps=0.2, run_length=None, progress=None):
+    """When does a phase-field pre-crack start to run? The 8 mm strip of `cracked_strip`
+    (a = 1 mm, h = h_over_eps·ε along 0 ≤ x ≤ a + 0.6 mm), with precrack "geometric" (the clean
+    cut) or "profiled" (the cut with its AT1 damage profile, z = 0 within h of it). σ is raised
+    so that Tada's G of the cut takes the values `ratios`·G_c in turn. Under dead load the crack
+    runs through the strip at the first step past its onset (it does not converge, or its broken
+    tip moves by more than `run_length`, mm, default 2h).
+    Returns (last G/G_c reached without running, first G/G_c at which it ran, the crack's
+    toughness, N/mm)."""
+    from solver.errors import SolveError
+
+    a, h = 1.0, h_over_eps * eps
+    pf, sig_c, toughness = cracked_strip(tmpdir, eps, model=model, ell=ell, h_over_eps=h_over_eps,
+                                         switch="lagged", eta=eta)
     if precrack == "profiled":
         pf.set_z(pf.crack_band([(0.0, 0.0, a, 0.0)]))
     tip = pf.broken_extent()[0] if precrack == "profiled" else a

@@ -64,21 +64,13 @@ def test_bad_phase_field_input(kwargs, key):
 
 
 def notched_strip(tmp, acceleration, switch="implicit"):
-    """Quarter of a strip with a centre crack under a nominal traction: a damage zone grows at
-    the tip over two load steps (0.6 and 0.8 of the Griffith load)."""
-    from helpers import layer_domain, tada_griffith
-    from solver.elasticity import Traction
+    """Quarter of a 6 mm strip with a centre crack under a nominal traction (helpers'
+    cracked_strip, ε = 0.1 mm, h = ε/5 ahead of the tip): a damage zone grows at the tip over
+    two load steps (0.6 and 0.8 of the Griffith load)."""
+    from helpers import cracked_strip
 
-    eps, a, Gc = 0.1, 1.0, 1e-3
-    mat = NeoHookean(mu=1.0, nu=0.3)
-    sts = np.sqrt(3 * Gc * mat.youngs_modulus / (8 * 5 * eps))   # material length 5ε
-    geom, dom = layer_domain(tmp, D=6.0, H=6.0, crack="horizontal", a=a, h_tip=eps / 5, h_max=0.5,
-                             r_tip=0.2, refine_paths=((a, 0, a + 0.5, 0, eps / 5),))
-    nuc = DruckerPragerNucleation(mat, Strength.from_values(sts, sigma_hs=1.5 * sts), Gc, eps, eps / 5)
-    sig_c = np.sqrt(Gc / tada_griffith(1.0, a, 6.0, mat))
-    pf = PhaseFieldSolver(dom, mat, nuc, [Dirichlet("sym_x", 0), Dirichlet("sym_y", 1)],
-                          tractions=[Traction("top", (0.0, 1.0))], acceleration=acceleration,
-                          switch=switch)
+    pf, sig_c, _ = cracked_strip(tmp, 0.1, width=6.0, path=(1.0, 1.5), acceleration=acceleration,
+                                 switch=switch)
     passes = []
     pf.ramp([0.6 * sig_c, 0.8 * sig_c], lambda t, st: passes.append(st.newton_iterations))
     out = sum(passes), pf.min_z(), pf.energies()["dissipated"]
