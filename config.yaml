@@ -103,11 +103,15 @@ phasefield:
       <<: *pf
       material: {law: neo-hookean, mu: 1.0, nu: 0.4995}
       stretches: {stop: 1.06}
-  # Fig. 2(c, d): horizontal-only and vertical-only initial cracks, run on past the peak force
+  # Fig. 2(c, d): horizontal-only and vertical-only initial cracks, run on past the peak force.
+  # The bulk term is degraded only in tension (broken material keeps κ in compression): the
+  # vertical crack then needs 2.9x fewer staggered passes (206 s instead of 461 s to 2a) for the
+  # same growth and force within 0.22 % (benchmarks/README.md, "arm_growth_2a.py")
   fig2:
     base:
       <<: *pf
       material: {law: neo-hookean, mu: 1.0, nu: 0.4995}
+      fracture: {Gc: 0.1, sigma_ts: 1.0, sigma_hs: 2.0, eps: 0.02, volumetric: tension}
       stretches: {stop: 1.1}
       stop: {arm_growth: 0.2}
       solver: {time_limit: 600}

@@ -38,6 +38,7 @@ SHORT = {"geometry": {"crack": "cross", "a": 0.1, "D": 4.0, "H": 1.0},
     ({"stop": {"arm_growth": 0.2}, "geometry": {"path_length": 0.2}}, "geometry.path_length"),
     ({"stop": {"arm_growth": -0.1}}, "stop.arm_growth"),
     ({"fracture": {"nucleation": "none", "sigma_hs_scatter": {}}}, "fracture.sigma_hs_scatter"),
+    ({"solver": {"hold_broken": "yes"}}, "solver.hold_broken"),
 ])
 def test_bad_phasefield_input(change, key):
     case = {**SHORT, **{k: {**SHORT.get(k, {}), **v} if isinstance(v, dict) else v

@@ -122,3 +122,37 @@ def test_failed_step_restores_u_z_and_predictor():
     assert np.abs(pf.z.x.array - ref.z.x.array).max() < 1e-9
     ref.destroy()
     pf.destroy()
+
+
+@pytest.mark.parametrize("hold", [True, False])
+def test_broken_points_stay_broken_within_a_step(hold):
+    """A z map that heals and breaks points in turn (z = 0.01, 0.03, 0.01, ...; the cycle seen
+    at an old crack tip). With hold_broken, a point that was broken at the start of the step
+    (z = 0.04) is held at the lowest z that u converged with, and the second pass changes
+    nothing. A point intact at the start of the step is not held, so the same cycle there, or
+    anywhere without the hold, runs to max_passes."""
+    for start, cycles in ((0.04, not hold), (1.0, True)):
+        pf = PhaseFieldSolver(rectangle_domain(L=1.0, H=0.2, nx=10, ny=2), MAT, NUC, BAR_BCS,
+                              acceleration="none", max_passes=12, hold_broken=hold)
+        n, calls = pf.n_owned, []
+        z0 = np.ones(len(pf.z.x.array))
+        z0[0] = start
+        pf.set_z(z0)
+
+        def cycling_z():
+            calls.append(1)
+            z = np.ones(n)
+            z[0] = 0.01 if len(calls) % 2 else 0.03
+            pf.z.x.array[:n] = np.minimum(z, pf.ub.array)   # what the bound-constrained solve returns
+            pf.z.x.scatter_forward()
+            return 1
+
+        pf._solve_z = cycling_z
+        if cycles:
+            with pytest.raises(SolveError, match="did not converge in 12 passes"):
+                pf.solve(0.001)
+            assert len(calls) == 12
+        else:
+            assert pf.solve(0.001) == 2
+            assert pf.z.x.array[0] == pytest.approx(0.01) and pf.ub.array[0] == pytest.approx(0.01)
+        pf.destroy()

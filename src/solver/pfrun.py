@@ -48,7 +48,7 @@ PHASEFIELD_DEFAULTS = {
     "stretches": {"stop": 1.2, "num": 40, "values": None},
     "stop": {"arm_growth": None},
     "solver": {"tol_z": 1e-4, "max_passes": 200, "acceleration": "anderson", "max_cutbacks": 8,
-               "switch": "lagged", "max_newton": 50, "time_limit": 14400.0},
+               "switch": "lagged", "max_newton": 50, "time_limit": 14400.0, "hold_broken": True},
     "output": {"fields": True, "picture": True},
 }
 KINEMATICS = ("plane-strain", "axisymmetric")
@@ -87,6 +87,8 @@ def resolve_phasefield(given):
     for key in ("max_passes", "max_newton", "max_cutbacks"):
         cfgmod.check_number(cfg, f"solver.{key}", positive=True, integer=True)
     cfgmod.check_number(cfg, "solver.time_limit", positive=True, optional=True)
+    if not isinstance(cfg["solver"]["hold_broken"], bool):
+        raise InputError("solver.hold_broken", cfg["solver"]["hold_broken"], "true or false")
     if fr["h_over_eps"] > 0.34:
         raise InputError("fracture.h_over_eps", fr["h_over_eps"], "the element size on the crack paths "
                          "must resolve ε: h/ε <= 1/3 (1/5 recommended)")
@@ -240,6 +242,7 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
                               irreversibility=fr["irreversibility"], tol_z=sc["tol_z"],
                               max_passes=sc["max_passes"], acceleration=sc["acceleration"],
                               switch=sc["switch"], volumetric=fr["volumetric"], origin=origin,
+                              hold_broken=sc["hold_broken"],
                               max_iterations=sc["max_newton"], axisymmetric=axisymmetric)
         if sc["time_limit"] is not None:
             pf.deadline = t_start + sc["time_limit"]

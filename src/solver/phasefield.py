@@ -13,7 +13,9 @@ elasticity solver with degraded W; the l2 line search, because after a z update 
 crack further the backtracking one takes many short steps: the Fig. 3(a) ν = 0.4995 run grew
 its arm by a in 159 s instead of 249 s), z by PETSc's bound-constrained Newton (`vinewtonrsls`) at
 fixed u, until z stops changing. Irreversibility is strict (z ≤ z of the last step) by default;
-"threshold" freezes only where z ≤ 0.05, as the group's own codes do.
+"threshold" freezes only where z ≤ 0.05, as the group's own codes do. Within a step, a point
+that was broken (z < 0.05) at its start keeps the lowest z of the passes so far (`hold_broken`):
+near an old crack tip such a point otherwise healed and broke in turn and the passes cycled.
 
 Plane strain, or axisymmetric with ``axisymmetric=True`` (passed on to the elasticity solver):
 then the principal stretches are the in-plane ones and the hoop stretch λ_θ = 1 + u_r/r, and
@@ -68,7 +70,8 @@ class PhaseFieldSolver:
                  formulation="mixed", eta=1e-2, eta_kappa=None, irreversibility="strict",
                  tol_z=1e-4, max_passes=200, max_growth=None, acceleration="anderson",
                  anderson_depth=5, switch="implicit", max_switch_rounds=3, volumetric="all",
-                 origin=(0.0, 0.0), max_z_halvings=6, ln_floor=1e-2, **elastic_options):
+                 origin=(0.0, 0.0), max_z_halvings=6, ln_floor=1e-2, hold_broken=True,
+                 **elastic_options):
         check_options(irreversibility, acceleration, switch, eta, eta_kappa, volumetric)
         tension_only = volumetric == "tension"
         eta_kappa = eta if eta_kappa is None else eta_kappa
@@ -77,6 +80,7 @@ class PhaseFieldSolver:
         self.deadline = None     # time.perf_counter() past which a solve raises TimeLimit
         self.max_growth = max_growth
         self.max_z_halvings = int(max_z_halvings)
+        self.hold_broken = bool(hold_broken)
         self.origin = tuple(origin)       # crossing point of the arms, for the broken extents
         self.failed_extent = None         # largest broken extents seen in failed steps since the last success
         self.acceleration, self.anderson_depth = acceleration, int(anderson_depth)
@@ -227,6 +231,13 @@ class PhaseFieldSolver:
                                 self.current_load)
             u_its = self._solve_u(t, accel)
             self.stats["u_newton"] += u_its
+            if self.hold_broken:
+                # a point of the crack as it was at the start of the step (z < 0.05) keeps the
+                # lowest z that u has converged with: near an old tip such a point healed and
+                # broke in turn, and the passes cycled. Points intact at the step start stay
+                # free (Anderson's extrapolation can break them transiently).
+                ub, zu = self.ub.array, self.z_u.x.array[:n]
+                ub[:] = np.where(self.z_step[:n] < BROKEN, np.minimum(ub, zu), ub)
             z_old = self.z.x.array.copy()
             z_its = self._solve_z()
             change = self.comm.allreduce(float(np.abs(self.z.x.array[:n] - z_old[:n]).max(initial=0.0)),

@@ -1,0 +1,98 @@
+"""The performance target of issue 3: one Fig. 3(a)-type run (cross crack, D/H = 10) until an
+arm has grown by 2a, in under 10 minutes on this 2-core machine.
+
+Case: the Fig. 3(a) runs of config.yaml (cross crack a = 0.1 mm, D = 10 mm, H = 1 mm,
+neo-Hookean μ = 1 MPa, G_c = 0.1 N/mm, σ_ts = 1 MPa, σ_hs = 2 MPa, ε = 0.02 mm, 40 λ steps,
+run defaults otherwise) with stop.arm_growth = 2a = 0.2 mm and a time limit of 600 s (the target), for
+ν = 0.25 and 0.4995 at the quick fidelity h/ε = 1/3, and for ν = 0.4995 also at h/ε = 1/5 and
+with the bulk term degraded only in tension (`fracture.volumetric: tension`), and the
+vertical-only crack of Fig. 2(c, d) (λ to 1.1) with and without that split. Each run is one
+`solver.pfrun` call in this process, one after the other. Writes
+benchmarks/results/arm_growth_2a.csv (one row per run: status, wall time, λ and time at arm
+growths a and 2a, passes, Newton iterations, time in the u and z solves) and
+arm_growth_2a_history.csv (the histories, for the force difference between the variants);
+rows of runs not named in --only are kept.
+
+    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/arm_growth_2a.py [--only NAME ...]
+"""
+
+import argparse
+import json
+import tempfile
+from pathlib import Path
+
+import pandas as pd
+
+from solver.pfrun import run_phasefield
+
+ROOT = Path(__file__).resolve().parents[1]
+A = 0.1
+RUNS = {  # name: (crack, ν, h/ε, volumetric, λ stop)
+    "nu0.25": ("cross", 0.25, 0.33, "all", 1.4),
+    "nu0.4995": ("cross", 0.4995, 0.33, "all", 1.06),
+    "nu0.4995-tension": ("cross", 0.4995, 0.33, "tension", 1.06),
+    "nu0.4995-h/5": ("cross", 0.4995, 0.2, "all", 1.06),
+    "nu0.4995-h/5-tension": ("cross", 0.4995, 0.2, "tension", 1.06),
+    "vertical": ("vertical", 0.4995, 0.33, "all", 1.1),          # Fig. 2(c, d)
+    "vertical-tension": ("vertical", 0.4995, 0.33, "tension", 1.1),
+}
+
+
+def case(crack, nu, h_over_eps, volumetric, stop):
+    return {"geometry": {"D": 10.0, "H": 1.0, "crack": crack, "a": A},
+            "material": {"law": "neo-hookean", "mu": 1.0, "nu": nu},
+            "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "eps": 0.02,
+                         "h_over_eps": h_over_eps, "volumetric": volumetric},
+            "stretches": {"stop": stop, "num": 40}, "stop": {"arm_growth": 2 * A},
+            "solver": {"time_limit": 600}, "output": {"fields": False, "picture": False}}
+
+
+def first_reaching(hist, growth):
+    """(λ, cumulative step time s) of the first step whose leading arm has grown by `growth`."""
+    lead = hist[["growth_H", "growth_V"]].max(axis=1)
+    hit = hist[lead >= growth - 1e-9]
+    if hit.empty:
+        return None, None
+    i = hit.index[0]
+    return float(hist.stretch[i]), float(hist.wall_time.loc[:i].sum())
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--only", nargs="*", choices=list(RUNS), default=list(RUNS))
+    names = ap.parse_args().only
+    tmp = Path(tempfile.mkdtemp())
+    rows, hists = [], []
+    for name in names:
+        out = tmp / name.replace("/", "_")
+        run_phasefield(case(*RUNS[name]), out, progress=lambda s, n=name: print(n, s, flush=True))
+        side = json.loads((out / "phasefield.json").read_text())
+        hist = pd.read_csv(out / "history.csv")
+        hists.append(hist.assign(run=name))
+        lam_a, t_a = first_reaching(hist, A)
+        lam_2a, t_2a = first_reaching(hist, 2 * A)
+        lead = hist[["growth_H", "growth_V"]].max(axis=1)
+        row = {"run": name, "status": side["status"], "stopped": side["stopped"],
+               "wall_time": side["wall_time"], "cells": side["mesh"]["n_cells"],
+               "h_path": side["h_paths"], "leading_arm": hist.leading_arm.iloc[-1],
+               "max_growth": float(lead.max()), "last_stretch": side["last_stretch"],
+               "stretch_1a": lam_a, "time_1a": t_a, "stretch_2a": lam_2a, "time_2a": t_2a,
+               **{k: side["stats"][k] for k in ("passes", "u_newton", "z_newton", "z_halvings")},
+               "time_u": side["timings"]["u"], "time_z": side["timings"]["z"]}
+        rows.append(row)
+        print(row, flush=True)
+    res = ROOT / "benchmarks" / "results"
+    res.mkdir(parents=True, exist_ok=True)
+    # rows of runs not redone are kept, so that subsets can be run one after the other
+    for name, new in (("arm_growth_2a.csv", pd.DataFrame(rows)),
+                      ("arm_growth_2a_history.csv", pd.concat(hists))):
+        path = res / name
+        old = pd.read_csv(path) if path.exists() else None
+        table = new if old is None else pd.concat([old[~old.run.isin(names)], new])
+        table.to_csv(path, index=False)
+    print(pd.read_csv(res / "arm_growth_2a.csv")[["run", "status", "wall_time", "max_growth",
+                                                  "stretch_2a", "time_2a"]].to_string(index=False))
+
+
+if __name__ == "__main__":
+    main()
