@@ -85,6 +85,16 @@ def test_critical_stretch_interpolates_where_the_larger_G_reaches_Gc():
     assert np.isnan(critical_stretch(t, 1.0)[0])      # not reached within the table
 
 
+def test_run_labels_name_what_differs_or_what_a_single_run_is():
+    from solver.figures import Run, labels
+
+    def run(nu, H):
+        return Run("", {"geometry": {"D": 10.0, "H": H}, "material": {"nu": nu}}, {}, pd.DataFrame())
+    assert labels([run(0.25, 1.0), run(0.4995, 1.0)]) == ["ν = 0.25", "ν = 0.4995"]
+    assert labels([run(0.4995, 1.0), run(0.4995, 0.5)]) == ["D/H = 10", "D/H = 20"]
+    assert labels([run(0.4995, 1.0)]) == ["ν = 0.4995, D/H = 10"]
+
+
 def snakemake(args, workdir, timeout=900):
     env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
     return subprocess.run(SNAKEMAKE + ["-s", str(ROOT / "Snakefile"), "--directory", str(workdir)] + args,

@@ -81,6 +81,8 @@ def labels(runs):
             f["D/H"] = f"{f['geometry.D'] / f['geometry.H']:g}"
     keys = ["D/H", *(k for k in LABELS if k not in ("geometry.D", "geometry.H"))]
     varying = [k for k in keys if len({str(f.get(k)) for f in flats}) > 1]
+    if not varying:   # a single run (or identical ones): say what it is rather than "case"
+        varying = [k for k in ("material.nu", "D/H") if any(k in f for f in flats)]
     name = {**LABELS, "D/H": "D/H"}
     return [", ".join(f"{name[k]} = {f[k]}" if name[k] else str(f[k])
                       for k in varying if f.get(k) is not None) or "case" for f in flats]
