@@ -89,7 +89,7 @@ phasefield:
     base: &pf
       geometry: {D: 10.0, H: 1.0, crack: cross, a: 0.1}
       material: {law: neo-hookean, mu: 1.0}
-      fracture: {Gc: 0.1, sigma_ts: 1.0, sigma_hs: 2.0, eps: 0.02}
+      fracture: &pf_fracture {Gc: 0.1, sigma_ts: 1.0, sigma_hs: 2.0, eps: 0.02}
       stop: {arm_growth: 0.1}
       solver: {time_limit: 900}
       output: {fields: true, picture: true}
@@ -111,7 +111,7 @@ phasefield:
     base:
       <<: *pf
       material: {law: neo-hookean, mu: 1.0, nu: 0.4995}
-      fracture: {Gc: 0.1, sigma_ts: 1.0, sigma_hs: 2.0, eps: 0.02, volumetric: tension}
+      fracture: {<<: *pf_fracture, volumetric: tension}
       stretches: {stop: 1.1}
       stop: {arm_growth: 0.2}
       solver: {time_limit: 600}

@@ -1,9 +1,10 @@
 """The performance target of issue 3: one Fig. 3(a)-type run (cross crack, D/H = 10) until an
 arm has grown by 2a, in under 10 minutes on this 2-core machine.
 
-Case: the Fig. 3(a) runs of config.yaml (cross crack a = 0.1 mm, D = 10 mm, H = 1 mm,
-neo-Hookean μ = 1 MPa, G_c = 0.1 N/mm, σ_ts = 1 MPa, σ_hs = 2 MPa, ε = 0.02 mm, 40 λ steps,
-run defaults otherwise) with stop.arm_growth = 2a = 0.2 mm and a time limit of 600 s (the target), for
+Case: the Fig. 3(a) runs of config.yaml at the quick fidelity, taken from it (cross crack
+a = 0.1 mm, D = 10 mm, H = 1 mm, neo-Hookean μ = 1 MPa, G_c = 0.1 N/mm, σ_ts = 1 MPa,
+σ_hs = 2 MPa, ε = 0.02 mm, 40 λ steps) with stop.arm_growth = 2a = 0.2 mm and a time limit of
+600 s (the target), for
 ν = 0.25 and 0.4995 at the quick fidelity h/ε = 1/3, and for ν = 0.4995 also at h/ε = 1/5 and
 with the bulk term degraded only in tension (`fracture.volumetric: tension`), and the
 vertical-only crack of Fig. 2(c, d) (λ to 1.1) with and without that split. Each run is one
@@ -22,29 +23,35 @@ import tempfile
 from pathlib import Path
 
 import pandas as pd
+import yaml
 
+from solver import study as S
 from solver.pfrun import run_phasefield
 
 ROOT = Path(__file__).resolve().parents[1]
 A = 0.1
-RUNS = {  # name: (crack, ν, h/ε, volumetric, λ stop)
-    "nu0.25": ("cross", 0.25, 0.33, "all", 1.4),
-    "nu0.4995": ("cross", 0.4995, 0.33, "all", 1.06),
-    "nu0.4995-tension": ("cross", 0.4995, 0.33, "tension", 1.06),
-    "nu0.4995-h/5": ("cross", 0.4995, 0.2, "all", 1.06),
-    "nu0.4995-h/5-tension": ("cross", 0.4995, 0.2, "tension", 1.06),
-    "vertical": ("vertical", 0.4995, 0.33, "all", 1.1),          # Fig. 2(c, d)
-    "vertical-tension": ("vertical", 0.4995, 0.33, "tension", 1.1),
+RUNS = {  # name: (study of config.yaml, its case, changes)
+    "nu0.25": ("fig3", {"material.nu": 0.25}, {}),
+    "nu0.4995": ("fig3", {"material.nu": 0.4995}, {}),
+    "nu0.4995-tension": ("fig3", {"material.nu": 0.4995}, {"fracture.volumetric": "tension"}),
+    "nu0.4995-h/5": ("fig3", {"material.nu": 0.4995}, {"fracture.h_over_eps": 0.2}),
+    "nu0.4995-h/5-tension": ("fig3", {"material.nu": 0.4995},
+                             {"fracture.h_over_eps": 0.2, "fracture.volumetric": "tension"}),
+    "vertical": ("fig2", {"geometry.crack": "vertical"}, {"fracture.volumetric": "all"}),
+    "vertical-tension": ("fig2", {"geometry.crack": "vertical"}, {}),
 }
 
 
-def case(crack, nu, h_over_eps, volumetric, stop):
-    return {"geometry": {"D": 10.0, "H": 1.0, "crack": crack, "a": A},
-            "material": {"law": "neo-hookean", "mu": 1.0, "nu": nu},
-            "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "eps": 0.02,
-                         "h_over_eps": h_over_eps, "volumetric": volumetric},
-            "stretches": {"stop": stop, "num": 40}, "stop": {"arm_growth": 2 * A},
-            "solver": {"time_limit": 600}, "output": {"fields": False, "picture": False}}
+def case(study, which, changes):
+    """The case of `study` in config.yaml (quick fidelity) matching `which`, run to 2a within
+    600 s, with `changes` (dotted keys)."""
+    config = yaml.safe_load((ROOT / "config.yaml").read_text())
+    cases = S.expand(config["phasefield"][study], config["fidelities"]["quick"], study, "phasefield")
+    (c,) = [c for c in cases if all(S.get_dotted(c, k) == v for k, v in which.items())]
+    for k, v in {"stop.arm_growth": 2 * A, "solver.time_limit": 600, "output.fields": False,
+                 "output.picture": False, **changes}.items():
+        S.set_dotted(c, k, v)
+    return c
 
 
 def first_reaching(hist, growth):

@@ -171,6 +171,16 @@ class PhaseFieldSolver:
         """z ≤ z of the last step (strict), or only where that is broken (threshold)."""
         zs = self.z_step[: len(self.ub.array)]
         self.ub.array[:] = zs if self.irreversibility == "strict" else np.where(zs <= BROKEN, zs, 1.0)
+        self._held = (zs < BROKEN) if self.hold_broken else None
+
+    def _hold_broken(self):
+        """Tighten the bound of the points broken at the start of the step to the z that u has
+        just converged with: near an old tip such a point healed and broke in turn, and the
+        passes cycled. Points intact at the step start stay free (Anderson's extrapolation can
+        break them transiently)."""
+        if self._held is not None:
+            ub = self.ub.array
+            ub[self._held] = np.minimum(ub[self._held], self.z_u.x.array[: len(ub)][self._held])
 
     def _solve_z(self):
         t0 = time.perf_counter()
@@ -231,13 +241,7 @@ class PhaseFieldSolver:
                                 self.current_load)
             u_its = self._solve_u(t, accel)
             self.stats["u_newton"] += u_its
-            if self.hold_broken:
-                # a point of the crack as it was at the start of the step (z < 0.05) keeps the
-                # lowest z that u has converged with: near an old tip such a point healed and
-                # broke in turn, and the passes cycled. Points intact at the step start stay
-                # free (Anderson's extrapolation can break them transiently).
-                ub, zu = self.ub.array, self.z_u.x.array[:n]
-                ub[:] = np.where(self.z_step[:n] < BROKEN, np.minimum(ub, zu), ub)
+            self._hold_broken()
             z_old = self.z.x.array.copy()
             z_its = self._solve_z()
             change = self.comm.allreduce(float(np.abs(self.z.x.array[:n] - z_old[:n]).max(initial=0.0)),
