@@ -141,15 +141,18 @@ phasefield:
       stretches: {stop: 1.05}
       stop: {arm_growth: 1.0}
       solver: {time_limit: 600, max_passes: 600}
-  # Fig. 1(e): natural rubber, D/H = 5, no pre-crack, plane strain; cracks may nucleate on
-  # the axis or along the plates (both refined)
+  # Fig. 1(e): natural rubber, D/H = 5, no pre-crack, plane strain. σ_hs = 1.5 MPa is Gent's
+  # cavitation pressure 5μ/2 (Gent & Lindley 1959); σ_ts = 2 MPa is assumed (Drucker–Prager
+  # needs σ_ts < 3σ_hs). With σ_ts = 1, σ_hs = 2 MPa the free-edge corner at the plate breaks
+  # first instead (README "Known limitations"). Refined: the axis, the mid-plane and a line
+  # just below the plate, over the central 1.5 mm where the pressure is highest.
   fig1e:
     base:
       geometry: {crack: none, D: 10.0, H: 2.0,
-                 refine: [[0.0, 0.0, 0.0, 0.96], [0.0, 0.96, 4.0, 0.96], [0.0, 0.0, 2.0, 0.0]]}
+                 refine: [[0.0, 0.0, 0.0, 0.98], [0.0, 0.0, 1.5, 0.0], [0.0, 0.97, 1.5, 0.97]]}
       material: {law: neo-hookean, mu: 0.59, nu: 0.4995}
-      fracture: {Gc: 0.2, sigma_ts: 1.0, sigma_hs: 2.0, eps: 0.02}
-      stretches: {stop: 1.2}
+      fracture: {Gc: 0.2, sigma_ts: 2.0, sigma_hs: 1.5, eps: 0.02}
+      stretches: {stop: 1.12}
       stop: {arm_growth: 0.4}
       solver: {time_limit: 600}
 
@@ -157,15 +160,16 @@ phasefield:
 # (G^H/G^V vs λ), ratio_vs_a, modemap, contours (phase field z), force, prediction.
 figures:
   fig1:
-    title: "Nucleation without pre-crack: (a) disc, D/H = 10 (axisymmetric), (b) natural rubber, D/H = 5 (plane strain)"
+    title: "Nucleation without pre-crack: (a) disc, D/H = 10 (axisymmetric), (b, c) natural rubber, D/H = 5 (plane strain)"
     panels:
       - {kind: contours, phasefield: fig1c}
       - {kind: contours, phasefield: fig1e}
+      - {kind: contours, phasefield: fig1e, deformed: true}
       - {kind: force, phasefield: [fig1c], title: "(a): force on the disc"}
   fig2:
     title: "Cross crack (ν = 0.4995, D/H = 10) and horizontal vs vertical initial cracks"
     panels:
-      - {kind: contours, phasefield: fig2_cross, deformed: true, title: "cross crack, deformed"}
+      - {kind: contours, phasefield: fig2_cross, deformed: true}
       - {kind: contours, phasefield: fig2}
       - {kind: force, phasefield: fig2}
   fig3:

@@ -161,6 +161,29 @@ def test_poker_chip_without_precrack_nucleates_at_the_centre(tmp_path):
     assert (df[df.stretch < first.stretch].min_z > 0.9).all()
 
 
+def test_natural_rubber_layer_nucleates_near_the_plate_and_grows_vertically(tmp_path):
+    """The paper's Fig. 1(e): a natural-rubber layer with D/H = 5 (μ = 0.59 MPa, σ_hs = 1.5 MPa,
+    Gent's cavitation pressure 5μ/2; σ_ts = 2 MPa) nucleates on the axis near the plate, not at
+    the centre of the mid-plane (y = 0) nor at the free-edge corner (x = D/2), and the crack
+    then grows vertically, along the load. Measured here: z < 0.5 first at (0, 0.89) mm
+    (λ = 1.1); at λ = 1.11 the broken zone is 0.14 mm tall and 0.05 mm wide (half). In the
+    workflow (finer λ steps, refined over 1.5 mm): (0, 0.90) mm, and 0.26 × 0.08 mm at 1.12."""
+    case = {"geometry": {"crack": "none", "D": 10.0, "H": 2.0,
+                         "refine": [[0.0, 0.0, 0.0, 0.98], [0.0, 0.97, 0.5, 0.97]]},
+            "material": {"mu": 0.59, "nu": 0.4995},
+            "fracture": {"Gc": 0.2, "sigma_ts": 2.0, "sigma_hs": 1.5, "eps": 0.02, "h_over_eps": 0.33},
+            "stretches": {"values": [1.07, 1.08, 1.09, 1.1, 1.105, 1.11]},
+            "output": {"fields": False, "picture": False}}
+    side = run_phasefield(case, tmp_path / "nr", progress=None)
+    assert side["status"] == "ok", side["stopped"]
+    df = pd.read_csv(tmp_path / "nr" / "history.csv")
+    first = df[df.min_z < 0.5].iloc[0]
+    assert first.min_z_x < 2 * side["h_paths"]
+    assert 0.7 < first.min_z_y < 0.95          # plate at y = 1, mid-plane at y = 0
+    last = df.iloc[-1]
+    assert last.growth_V > 0.05 and last.growth_V > 2 * last.growth_H
+
+
 def test_axisymmetric_poker_chip_nucleates_at_the_centre_later(tmp_path):
     """The same poker chip as a disc (axisymmetric, x = r): a crack again nucleates at the
     centre (z < 0.5 within 2.5ε of it), but later than in plane strain (λ ≈ 1.016 there): in a

@@ -156,3 +156,18 @@ def test_broken_points_stay_broken_within_a_step(hold):
             assert pf.solve(0.001) == 2
             assert pf.z.x.array[0] == pytest.approx(0.01) and pf.ub.array[0] == pytest.approx(0.01)
         pf.destroy()
+
+
+@pytest.mark.parametrize("origin, expected", [((0.0, 0.0), (0.7, 0.15)), (None, (0.2, 0.1))])
+def test_broken_extents_from_the_crossing_point_or_of_a_nucleated_zone(origin, expected):
+    """A broken patch 0.5 ≤ x ≤ 0.7, 0.05 ≤ y ≤ 0.15 (mm) of a 1 × 0.2 mm bar: with a crossing
+    point the extents are its reach from there (0.7, 0.15); without one (no pre-crack) they are
+    the patch's own size (0.2, 0.1), so that a crack nucleated away from the centre is not
+    counted as grown from it. Exact on the nodes of the 0.02 × 0.05 mm grid."""
+    pf = PhaseFieldSolver(rectangle_domain(L=1.0, H=0.2, nx=50, ny=4), MAT, NUC, BAR_BCS, origin=origin)
+    X = pf.coords
+    inside = (X[:, 0] > 0.5 - 1e-9) & (X[:, 0] < 0.7 + 1e-9) & (X[:, 1] > 0.05 - 1e-9) & (X[:, 1] < 0.15 + 1e-9)
+    assert pf.broken_extent() == (0.0, 0.0)
+    pf.set_z(np.where(inside, 0.0, 1.0))
+    assert pf.broken_extent() == pytest.approx(expected, abs=1e-9)
+    pf.destroy()

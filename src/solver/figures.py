@@ -253,12 +253,21 @@ def panel_modemap(sf, spec, studies):
 
 
 # ------------------------------------------------------------------ phase-field panels
-def _window(run):
-    """Cut-out (x0, x1, y0, y1) in mm near the cracks (the whole model without pre-crack)."""
-    X = run.snapshot["X"]
+def _window(run, deformed=False):
+    """Cut-out (x0, x1, y0, y1) in mm near the cracks (of the deformed configuration if
+    `deformed`). Without pre-crack: the whole thickness, and along x twice the reach of the
+    damage (z < 0.5; the whole model while there is none)."""
+    X, z = run.snapshot["X"], run.snapshot["z"]
+    if deformed:     # the nodes of unbroken cells (what draw_z shows)
+        from .phasefield import BROKEN
+        tri = run.snapshot["tri"]
+        keep = np.unique(tri[~(z[tri] < BROKEN).all(axis=1)])
+        X, z = (X + run.snapshot["u"])[keep], z[keep]
     g = run.case["geometry"]
     x0, x1, y0, y1 = X[:, 0].min(), X[:, 0].max(), X[:, 1].min(), X[:, 1].max()
     if g["crack"] == "none":
+        if (z < 0.5).any():
+            x1 = min(x1, x0 + max(2.0 * (X[z < 0.5, 0].max() - x0), y1 - y0))
         return x0, x1, y0, y1
     h = run.table
     grown = max(h.growth_H.max(), h.growth_V.max()) if len(h) else 0.0
@@ -285,25 +294,29 @@ def panel_contours(sf, spec, studies):
         if run.case["geometry"]["crack"] == "none" and len(run.table):
             last = run.table.iloc[-1]     # nucleation: where z is smallest
             outcome = f"min z = {last.min_z:.2f} at (x, y) = ({last.min_z_x:.2f}, {last.min_z_y:.2f}) mm"
+            if last.growth_H > 0 or last.growth_V > 0:    # extents = size of the broken zone
+                outcome += f"\nbroken zone {last.growth_H:.2g} × {last.growth_V:.2g} mm (x × y)"
         if run.snapshot is None:
             ax.text(0.5, 0.5, "no snapshot\n(run failed before writing, or MPI run)",
                     ha="center", va="center", transform=ax.transAxes, fontsize=7)
             ax.set_axis_off()
         else:
             m = draw_z(ax, run.snapshot, deformed)
-            x0, x1, y0, y1 = _window(run)
+            x0, x1, y0, y1 = _window(run, deformed)
             ax.set_xlim(x0, x1)
             ax.set_ylim(y0, y1)
             ax.set_xlabel("x (mm)")
             ax.set_ylabel("y (mm)")
-        ax.set_title(f"{label}{_status_note(run)}\n{outcome}\nlast λ = {side.get('last_stretch', 1.0):.3f}",
+        where = "deformed" if deformed else "reference"
+        ax.set_title(f"{label}{_status_note(run)}\n{outcome}\n{where}, last λ = {side.get('last_stretch', 1.0):.3f}",
                      fontsize=7)
         rows.append({"case": label, "status": run.status, "last_stretch": side.get("last_stretch"),
                      "first_growth_arm": first["arm"] if first else "none",
                      "first_growth_stretch": first["stretch"] if first else np.nan,
                      "stopped": side.get("stopped")})
     if m is not None:
-        sf.colorbar(m, ax=list(axes), label="z (1 intact, 0 broken)", shrink=0.8)
+        sf.colorbar(m, ax=list(axes), label="z (1 intact, 0 broken)", location="bottom", shrink=0.6,
+                    aspect=30)
     return pd.DataFrame(rows)
 
 

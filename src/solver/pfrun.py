@@ -236,7 +236,7 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
         # reaction of the model → force on the whole layer: mirror about x = 0 per unit depth
         # (N/mm), or the whole disc (N) when axisymmetric (reaction per radian × 2π)
         factor, force_unit = (2.0 * math.pi, "N") if axisymmetric else (force_factor(geom), "N/mm")
-        origin = (0.0, geom.yc)
+        origin = None if cfg["geometry"]["crack"] == "none" else (0.0, geom.yc)
         pf = PhaseFieldSolver(domain, mat, nuc, layer_conditions(geom), z_intact=plates,
                               formulation=cfg["formulation"], eta=fr["eta"], eta_kappa=fr["eta_kappa"],
                               irreversibility=fr["irreversibility"], tol_z=sc["tol_z"],
@@ -402,7 +402,8 @@ def picture(snap, path, stretch):
         ax.set_title(title)
         ax.set_xlabel("x (mm)")
         ax.set_ylabel("y (mm)")
-        r = 4.0 * max(np.abs(X[z < 0.5]).max() if (z < 0.5).any() else 0.0, 0.1)
+        # near the damage; the whole model while nothing is damaged
+        r = 4.0 * max(np.abs(X[z < 0.5]).max(), 0.1) if (z < 0.5).any() else np.inf
         ax.set_xlim(0, min(r, xy[:, 0].max()))
         ax.set_ylim(xy[:, 1].min(), min(xy[:, 1].min() + r, xy[:, 1].max()))
     fig.colorbar(m, ax=axes, label="phase field z (1 intact, 0 broken)")

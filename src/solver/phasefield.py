@@ -81,7 +81,9 @@ class PhaseFieldSolver:
         self.max_growth = max_growth
         self.max_z_halvings = int(max_z_halvings)
         self.hold_broken = bool(hold_broken)
-        self.origin = tuple(origin)       # crossing point of the arms, for the broken extents
+        # crossing point of the arms, for the broken extents; None without pre-crack: the
+        # extents are then the size of the broken zone, wherever it nucleated
+        self.origin = None if origin is None else tuple(origin)
         self.failed_extent = None         # largest broken extents seen in failed steps since the last success
         self.acceleration, self.anderson_depth = acceleration, int(anderson_depth)
         self.switch_mode, self.max_switch_rounds = switch, int(max_switch_rounds)
@@ -350,11 +352,20 @@ class PhaseFieldSolver:
                 for k, f in self.energy_forms.items()}
 
     def broken_extent(self, origin=None, z=None):
-        """(extent along x, extent along y) of the broken zone z < 0.05 from `origin` (default:
-        the solver's), mm (0 when nothing is broken), of the current z or of the dof array z."""
+        """(extent along x, extent along y) of the broken zone z < 0.05, mm (0 when nothing is
+        broken), of the current z or of the dof array z: its reach from `origin` (default: the
+        solver's), or, when the solver has no origin (no pre-crack), its size max − min."""
         origin = self.origin if origin is None else origin
         zb = (self.z.x.array if z is None else z)[: self.n_owned] < BROKEN
-        d = np.abs(self.coords[: self.n_owned][zb] - np.asarray(origin)[None, :])
+        X = self.coords[: self.n_owned][zb]
+        if origin is None:
+            ext = []
+            for i in (0, 1):
+                hi = self.comm.allreduce(float(X[:, i].max(initial=-np.inf)), op=MPI.MAX)
+                lo = self.comm.allreduce(float(X[:, i].min(initial=np.inf)), op=MPI.MIN)
+                ext.append(hi - lo if hi >= lo else 0.0)
+            return tuple(ext)
+        d = np.abs(X - np.asarray(origin)[None, :])
         ex = float(d[:, 0].max()) if d.size else 0.0
         ey = float(d[:, 1].max()) if d.size else 0.0
         return (self.comm.allreduce(ex, op=MPI.MAX), self.comm.allreduce(ey, op=MPI.MAX))
