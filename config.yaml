@@ -144,12 +144,14 @@ phasefield:
   # Fig. 1(e): natural rubber, D/H = 5, no pre-crack, plane strain. σ_hs = 1.5 MPa is Gent's
   # cavitation pressure 5μ/2 (Gent & Lindley 1959); σ_ts = 2 MPa is assumed (Drucker–Prager
   # needs σ_ts < 3σ_hs). With σ_ts = 1, σ_hs = 2 MPa the free-edge corner at the plate breaks
-  # first instead (README "Known limitations"). Refined: the axis, the mid-plane and a line
-  # just below the plate, over the central 1.5 mm where the pressure is highest.
+  # first instead (README "Known limitations"). Refined: the axis and a line beside it (the
+  # crack widens to 0.08 mm), the mid-plane and a line just below the plate, over the central
+  # 1.5 mm where the pressure is highest.
   fig1e:
     base:
       geometry: {crack: none, D: 10.0, H: 2.0,
-                 refine: [[0.0, 0.0, 0.0, 0.98], [0.0, 0.0, 1.5, 0.0], [0.0, 0.97, 1.5, 0.97]]}
+                 refine: [[0.0, 0.0, 0.0, 0.98], [0.12, 0.4, 0.12, 0.98], [0.0, 0.0, 1.5, 0.0],
+                          [0.0, 0.97, 1.5, 0.97]]}
       material: {law: neo-hookean, mu: 0.59, nu: 0.4995}
       fracture: {Gc: 0.2, sigma_ts: 2.0, sigma_hs: 1.5, eps: 0.02}
       stretches: {stop: 1.12}

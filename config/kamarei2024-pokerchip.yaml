@@ -7,7 +7,9 @@ geometry:
   crack: none
   D: 25.0          # mm, full width (half width 12.5 mm)
   H: 0.625         # mm (D/H = 40)
-  refine: [[0.0, 0.0, 4.0, 0.0]]   # where the crack nucleates and first grows (x ≈ 1.3 mm)
+  # where the crack nucleates (at the weak patch x ≈ 1.33 mm of seed 2024) and first grows:
+  # the mid-plane, and across the thickness there (the crack grows vertically first)
+  refine: [[0.0, 0.0, 4.0, 0.0], [1.33, 0.0, 1.33, 0.3]]
 material:
   law: linear
   mu: 0.050490     # MPa = E/(2(1 + ν)) with E = 0.15142 MPa
@@ -21,5 +23,5 @@ fracture:
   h_over_eps: 0.2
   eta: 1.0e-5
   sigma_hs_scatter: {amplitude: 0.1, patch: 0.1, seed: 2024}
-stretches: {stop: 1.03, num: 60}
+stretches: {stop: 1.045, num: 90}
 output: {fields: true, picture: true}

@@ -37,9 +37,18 @@ def j_at(tmp, nu, lam):
 
 @pytest.mark.parametrize("nu", [0.25, 0.4995])
 def test_phase_field_grows_the_arm_the_paper_says(tmp_path, nu):
+    """ν = 0.4995: the vertical arm grows stably and the run stops at 0.02 mm of growth. ν = 0.25:
+    the horizontal arm runs unstably, in one step at λ = 1.33, past the end of the refined path
+    (0.2 mm beyond the tip) into cells that do not resolve ε, and the run says so and stops
+    (status "unresolved", the cell named): the first growth is known, the length it ran is the
+    mesh's."""
     side = run_phasefield(case(nu), tmp_path / "pf", progress=None)
-    assert side["status"] == "ok", side["stopped"]
-    assert side["stopped"] == "an arm grew by 0.02 mm"
+    if nu == 0.25:
+        assert side["status"] == "unresolved", side["stopped"]
+        assert "does not resolve ε = 0.02 mm" in side["stopped"] and "at λ = 1.33" in side["stopped"]
+    else:
+        assert side["status"] == "ok", side["stopped"]
+        assert side["stopped"] == "an arm grew by 0.02 mm"
     first = side["first_growth"]
     assert first["arm"] == GROWING_ARM[nu]
     gH, gV = j_at(tmp_path, nu, first["stretch"])

@@ -171,3 +171,20 @@ def test_broken_extents_from_the_crossing_point_or_of_a_nucleated_zone(origin, e
     pf.set_z(np.where(inside, 0.0, 1.0))
     assert pf.broken_extent() == pytest.approx(expected, abs=1e-9)
     pf.destroy()
+
+
+def test_broken_cell_size_is_the_longest_edge_in_the_broken_zone():
+    """The size that says whether a broken zone still resolves ε: the longest edge (mm) of the
+    cells with a broken vertex, and where that cell is. On the 0.02 × 0.05 mm grid of a bar
+    every cell's longest edge is its diagonal, √(0.02² + 0.05²) mm; nothing broken gives 0."""
+    pf = PhaseFieldSolver(rectangle_domain(L=1.0, H=0.2, nx=50, ny=4), MAT, NUC, BAR_BCS, origin=None)
+    assert pf.broken_cell_size()[0] == 0.0
+    X = pf.coords
+    node = np.argmin(np.hypot(X[:, 0] - 0.6, X[:, 1] - 0.1))
+    z = np.ones(len(X))
+    z[node] = 0.0
+    pf.set_z(z)
+    h, x, y = pf.broken_cell_size()
+    assert h == pytest.approx(np.hypot(0.02, 0.05), rel=1e-9)
+    assert np.hypot(x - 0.6, y - 0.1) < 0.05      # a cell touching the broken node
+    pf.destroy()

@@ -91,7 +91,7 @@ def main(argv=None):
         return 2
     if side["status"] != "ok":
         failure = side.get("failure") or {"reason": side.get("stopped"), "last_stretch": side.get("last_stretch")}
-        print(f"solver: case failed: {failure['reason']} "
+        print(f"solver: case {side['status']}: {failure['reason']} "
               f"(last converged λ = {failure['last_stretch']:.5g})", file=sys.stderr)
         return 1
     from mpi4py import MPI

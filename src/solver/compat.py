@@ -142,6 +142,15 @@ def geometry_dofmap(msh):
     return np.asarray(dm)
 
 
+def cell_dofs(V):
+    """Cell -> dof indices of the (scalar) space V as a 2-D array on both versions (the
+    dofmap list is an AdjacencyList in 0.5, like the geometry dofmap)."""
+    dm = V.dofmap.list
+    if LEGACY:
+        return dm.array.reshape(-1, V.dofmap.dof_layout.num_dofs)
+    return np.asarray(dm)
+
+
 def write_function_xdmf(path, msh, functions, t=0.0, mode="w"):
     """Write Functions to XDMF, interpolated to P1 first (0.9 refuses higher-degree output)."""
     from dolfinx.io import XDMFFile

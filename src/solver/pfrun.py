@@ -63,7 +63,8 @@ PRECRACKS = ("geometric", "band", "profiled")
 NUCLEATION = ("drucker-prager", "none")
 BAND_CRACKS = ("cross", "horizontal", "vertical")
 COLUMNS = ["stretch", "force", "elastic_energy", "dissipated_energy", "extent_x", "extent_y",
-           "growth_H", "growth_V", "leading_arm", "min_z", "min_z_x", "min_z_y", "passes", "cutbacks", "wall_time"]
+           "growth_H", "growth_V", "leading_arm", "min_z", "min_z_x", "min_z_y", "h_broken", "passes",
+           "cutbacks", "wall_time"]
 
 
 def resolve_phasefield(given):
@@ -267,14 +268,19 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
         class Done(Exception):
             pass
 
+        class Unresolved(Exception):
+            pass
+
         def record(t, st):
             ex, ey = pf.broken_extent()
             gh, gv, lead = arm_growth(crack_a, ex, ey)
             e = pf.energies()
+            h_broken, hx, hy = pf.broken_cell_size()
             row = {"stretch": 1.0 + t, "force": factor * pf.elastic.reaction("top", 1),
                    "elastic_energy": e["elastic"], "dissipated_energy": e["dissipated"],
                    "extent_x": ex, "extent_y": ey, "growth_H": gh, "growth_V": gv, "leading_arm": lead,
                    "min_z": pf.min_z(), **dict(zip(("min_z_x", "min_z_y"), pf.min_z_point())),
+                   "h_broken": h_broken,
                    "passes": st.newton_iterations, "cutbacks": st.cutbacks,
                    "wall_time": st.wall_time}
             rows.append(row)
@@ -283,6 +289,13 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
                          f"{gh:.3g}/{gv:.3g} mm  min z = {row['min_z']:.3f}  passes {st.newton_iterations}"
                          f"  {st.wall_time:.1f} s")
             ckpt.save(rows, t, **pf.state())
+            if h_broken > fr["eps"] / 2.0:
+                # the crack has left the mesh that resolves ε (an unstable run past the refined
+                # path, or a crack nucleated elsewhere): what follows would be the mesh's, not ε's
+                raise Unresolved(f"at λ = {row['stretch']:.5g} the broken zone reached a cell of h = "
+                                 f"{h_broken:.3g} mm at (x, y) = ({hx:.3g}, {hy:.3g}) mm, which does not "
+                                 f"resolve ε = {fr['eps']:g} mm (h <= ε/2 needed); the rows up to here "
+                                 f"are kept; refine there (geometry.refine, geometry.path_length)")
             if stop_growth is not None and max(gh, gv) >= stop_growth:
                 raise Done()
 
@@ -293,6 +306,8 @@ def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM
             pf.ramp(todo, record, max_cutbacks=sc["max_cutbacks"])
         except Done:
             why = f"an arm grew by {stop_growth:g} mm"
+        except Unresolved as err:
+            status, why = "unresolved", str(err)
         except TimeLimit:
             status = "timeout"
             why = (f"wall-time limit of {sc['time_limit']:g} s (solver.time_limit) reached after "

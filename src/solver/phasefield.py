@@ -155,6 +155,12 @@ class PhaseFieldSolver:
         self.snes.setTolerances(rtol=1e-9, atol=1e-10, max_it=50)
         self.coords = self.Vz.tabulate_dof_coordinates()[:, :2]
         self.n_owned = self.Vz.dofmap.index_map.size_local
+        # the owned cells' z dofs (P1: their vertices) and longest edges, mm: is a broken
+        # zone on a mesh that resolves ε?
+        self._cell_dofs = C.cell_dofs(self.Vz)[: msh.topology.index_map(msh.topology.dim).size_local]
+        corners = self.coords[self._cell_dofs]
+        self._cell_h = np.max([np.linalg.norm(corners[:, i] - corners[:, j], axis=1)
+                               for i, j in ((0, 1), (1, 2), (2, 0))], axis=0)
         self.current_load = 0.0
         self.last_iterations = 0
         self.stats = {"passes": 0, "u_newton": 0, "z_newton": 0, "z_halvings": 0}
@@ -369,6 +375,16 @@ class PhaseFieldSolver:
         ex = float(d[:, 0].max()) if d.size else 0.0
         ey = float(d[:, 1].max()) if d.size else 0.0
         return (self.comm.allreduce(ex, op=MPI.MAX), self.comm.allreduce(ey, op=MPI.MAX))
+
+    def broken_cell_size(self):
+        """(h, x, y): the longest edge (mm) among the cells with a broken vertex (z < 0.05) and
+        the centre of that cell (mm); (0, nan, nan) when nothing is broken."""
+        broken = (self.z.x.array[self._cell_dofs] < BROKEN).any(axis=1)
+        local = (0.0, np.nan, np.nan)
+        if broken.any():
+            i = np.flatnonzero(broken)[np.argmax(self._cell_h[broken])]
+            local = (float(self._cell_h[i]), *map(float, self.coords[self._cell_dofs[i]].mean(axis=0)))
+        return max(self.comm.allgather(local), key=lambda v: v[0])
 
     def min_z(self):
         return self.comm.allreduce(float(self.z.x.array[: self.n_owned].min()), op=MPI.MIN)
