@@ -156,7 +156,7 @@ phasefield:
       fracture: {Gc: 0.2, sigma_ts: 2.0, sigma_hs: 1.5, eps: 0.02}
       stretches: {stop: 1.12}
       stop: {arm_growth: 0.4}
-      solver: {time_limit: 600}
+      solver: {time_limit: 900}
 
 # Figures: a row of panels each. Panel kinds (README: "Figures"): G (G^H, G^V vs λ), ratio
 # (G^H/G^V vs λ), ratio_vs_a, modemap, contours (phase field z), force, prediction.
