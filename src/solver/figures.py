@@ -257,12 +257,9 @@ def _window(run, deformed=False):
     """Cut-out (x0, x1, y0, y1) in mm near the cracks (of the deformed configuration if
     `deformed`). Without pre-crack: the whole thickness, and along x twice the reach of the
     damage (z < 0.5; the whole model while there is none)."""
-    X, z = run.snapshot["X"], run.snapshot["z"]
-    if deformed:     # the nodes of unbroken cells (what draw_z shows)
-        from .phasefield import BROKEN
-        tri = run.snapshot["tri"]
-        keep = np.unique(tri[~(z[tri] < BROKEN).all(axis=1)])
-        X, z = (X + run.snapshot["u"])[keep], z[keep]
+    from .pfrun import shown_nodes
+
+    X, z = shown_nodes(run.snapshot, deformed)
     g = run.case["geometry"]
     x0, x1, y0, y1 = X[:, 0].min(), X[:, 0].max(), X[:, 1].min(), X[:, 1].max()
     if g["crack"] == "none":

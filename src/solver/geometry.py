@@ -318,6 +318,12 @@ def distance_to_segments(points, segments):
     return d
 
 
+def longest_edges(points, cells):
+    """Longest edge (mm) of each triangle; points (n, 2 or 3), cells (m, 3) rows into points."""
+    P = np.asarray(points)[:, :2][np.asarray(cells)]
+    return np.max([np.linalg.norm(P[:, i] - P[:, j], axis=1) for i, j in ((0, 1), (1, 2), (2, 0))], axis=0)
+
+
 def _segment_distance(x0, y0, x1, y1):
     """MathEval expression of the distance to segment (x0,y0)-(x1,y1) (no model entity needed,
     so the path does not constrain the mesh)."""

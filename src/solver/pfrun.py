@@ -29,7 +29,7 @@ from . import config as cfgmod
 from .checkpoint import Checkpoint
 from .domain import Domain
 from .errors import InputError, SolveError, TimeLimit
-from .geometry import build_mesh, distance_to_segments
+from .geometry import build_mesh, distance_to_segments, longest_edges
 from .layer import force_factor, layer_conditions
 from .nucleation import ClassicalAT1, DruckerPragerNucleation, Strength, patch_factors
 from .output import atomic_directory, write_json, write_table
@@ -194,11 +194,8 @@ def path_element_size(domain, geom):
     x = msh.geometry.x[:, :2]
     dm = C.geometry_dofmap(msh)[: msh.topology.index_map(2).size_local, :3]
     near = distance_to_segments(x, geom.refine_paths) < 2.0 * geom.refine_paths[0][4]
-    cells = dm[near[dm].any(axis=1)]
-    if not len(cells):
-        return msh.comm.allreduce(0.0, op=MPI.MAX)
-    edges = [np.linalg.norm(x[cells[:, i]] - x[cells[:, j]], axis=1) for i, j in ((0, 1), (1, 2), (2, 0))]
-    return msh.comm.allreduce(float(np.max(edges)), op=MPI.MAX)
+    h = longest_edges(x, dm[near[dm].any(axis=1)])
+    return msh.comm.allreduce(float(h.max(initial=0.0)), op=MPI.MAX)
 
 
 def run_phasefield(given, out_dir, mesh_path=None, progress=print, comm=MPI.COMM_WORLD):
@@ -384,17 +381,33 @@ def snapshot(pf):
             "z": pf.z.x.array.copy(), "tri": tri}
 
 
+def _broken_cells(snap):
+    """Cells of a snapshot broken at all vertices (z < 0.05): they carry no stress and their
+    deformed shape means nothing (with a tiny η it can be anything)."""
+    return (snap["z"][snap["tri"]] < BROKEN).all(axis=1)
+
+
+def shown_nodes(snap, deformed=False):
+    """(xy, z) of the nodes draw_z shows: all of them on the reference configuration, those of
+    unbroken cells on the deformed one (all while every cell is broken), mm."""
+    X, z, tri = snap["X"], snap["z"], snap["tri"]
+    if not deformed:
+        return X, z
+    intact = ~_broken_cells(snap)
+    keep = np.unique(tri[intact]) if intact.any() else slice(None)
+    return (X + snap["u"])[keep], z[keep]
+
+
 def draw_z(ax, snap, deformed=False):
     """z of a snapshot on ax, on the reference or the deformed configuration; returns the
-    mappable. Broken cells (z < 0.05 at all vertices) carry no stress and their deformed
-    shape means nothing (with a tiny η it can be anything): deformed, they are holes."""
+    mappable. Deformed, the broken cells are holes (`_broken_cells`)."""
     from matplotlib.tri import Triangulation
 
     X, z, tri = snap["X"], snap["z"], snap["tri"]
     xy = X + snap["u"] if deformed else X
     T = Triangulation(xy[:, 0], xy[:, 1], tri)
     if deformed:
-        T.set_mask((z[tri] < BROKEN).all(axis=1))
+        T.set_mask(_broken_cells(snap))
     ax.set_aspect("equal")
     return ax.tripcolor(T, z, cmap="inferno", vmin=0, vmax=1, shading="gouraud")
 
@@ -406,14 +419,11 @@ def picture(snap, path, stretch):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    X, z, tri = snap["X"], snap["z"], snap["tri"]
-    broken = (z[tri] < BROKEN).all(axis=1)
+    X, z = snap["X"], snap["z"]
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     for ax, deformed, title in ((axes[0], False, "reference"), (axes[1], True, f"deformed, λ = {stretch:.3f}")):
         m = draw_z(ax, snap, deformed)
-        xy = X + snap["u"] if deformed else X
-        if deformed and (~broken).any():
-            xy = xy[np.unique(tri[~broken])]
+        xy, _ = shown_nodes(snap, deformed)
         ax.set_title(title)
         ax.set_xlabel("x (mm)")
         ax.set_ylabel("y (mm)")

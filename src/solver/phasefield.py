@@ -158,9 +158,8 @@ class PhaseFieldSolver:
         # the owned cells' z dofs (P1: their vertices) and longest edges, mm: is a broken
         # zone on a mesh that resolves ε?
         self._cell_dofs = C.cell_dofs(self.Vz)[: msh.topology.index_map(msh.topology.dim).size_local]
-        corners = self.coords[self._cell_dofs]
-        self._cell_h = np.max([np.linalg.norm(corners[:, i] - corners[:, j], axis=1)
-                               for i, j in ((0, 1), (1, 2), (2, 0))], axis=0)
+        from .geometry import longest_edges
+        self._cell_h = longest_edges(self.coords, self._cell_dofs)
         self.current_load = 0.0
         self.last_iterations = 0
         self.stats = {"passes": 0, "u_newton": 0, "z_newton": 0, "z_halvings": 0}
