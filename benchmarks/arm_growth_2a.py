@@ -102,4 +102,7 @@ def main():
 
 
 if __name__ == "__main__":
+    from solver.fem.compat import quiet_jit_logging
+
+    quiet_jit_logging()  # no gcc command lines from the form compiler
     main()

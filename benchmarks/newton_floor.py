@@ -92,4 +92,7 @@ def main():
 
 
 if __name__ == "__main__":
+    from solver.fem.compat import quiet_jit_logging
+
+    quiet_jit_logging()  # no gcc command lines from the form compiler
     sys.exit(main())
