@@ -64,9 +64,13 @@ jcurves:
       geometry: {D: 10.0, H: 2.0, a: 0.1}
       material: {law: neo-hookean, mu: 1.0, nu: 0.4995}
       stretches: {stop: 2.0}
+    # The near-plate cross crack needs the paper's tip mesh at every fidelity: on h_tip = 0.0025 mm
+    # its discrete path has a limit point at λ = 1.424 (no load step converges beyond; the
+    # Jacobian turns singular with its mode at the lower vertical tip), on 0.00125 mm it reaches
+    # λ = 2 (docs/findings.md).
     cases:
       - {geometry.crack: cross}
-      - {geometry.crack: cross-near-plate, geometry.d: 0.1}
+      - {geometry.crack: cross-near-plate, geometry.d: 0.1, geometry.h_tip: 0.00125}
   fig5:
     base:
       geometry: {D: 10.0, crack: cross, a: 0.1}
@@ -121,8 +125,8 @@ phasefield:
       stretches: {stop: 1.06}
   # Fig. 2(c, d): horizontal-only and vertical-only initial cracks, run on past the peak force.
   # The bulk term is degraded only in tension (broken material keeps κ in compression): the
-  # vertical crack then needs 2.9x fewer staggered passes (206 s instead of 461 s to 2a) for the
-  # same growth and force within 0.22 % (benchmarks/README.md, "arm_growth_2a.py")
+  # vertical crack then reaches 2a 10 % faster (63 s instead of 70 s) with the same growth and
+  # the force within 0.24 % (benchmarks/README.md, "arm_growth_2a.py")
   fig2:
     base:
       <<: *pf
