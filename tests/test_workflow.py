@@ -82,6 +82,12 @@ def _job_counts(text):
             if len(line.split()) == 2 and line.split()[1].isdigit()}
 
 
+def _checksummed(results):
+    """How many results under `results` are complete: a mesh with its .sha256, a run folder
+    with its SHA256SUMS."""
+    return len(list(results.rglob("*.sha256"))) + len(list(results.rglob("SHA256SUMS")))
+
+
 def test_smoke_workflow_builds_the_figures(tmp_path):
     """The whole smoke graph, interrupted once and continued; then the figures, the report,
     the cluster profile, nothing left to do, a corrupted result and mesh rebuilt, and exactly
@@ -96,18 +102,22 @@ def test_smoke_workflow_builds_the_figures(tmp_path):
         proc = subprocess.Popen(SNAKEMAKE + ["-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path),
                                              "-j2", *smoke], stdout=out, stderr=subprocess.STDOUT, env=env,
                                 start_new_session=True)
+        # finished jobs counted by their checksum files, not by the log, which can reach the
+        # file late (seen in a Debian 12 chroot: the log showed them only once the run was over)
         deadline = time.time() + 300
-        while (sum(line.startswith("Finished jobid") for line in log.read_text().splitlines()) < 4
-               and proc.poll() is None and time.time() < deadline):
+        while _checksummed(tmp_path / "results") < 4 and proc.poll() is None and time.time() < deadline:
             time.sleep(0.5)
         os.killpg(proc.pid, signal.SIGINT)
         proc.wait(timeout=300)
+    text = log.read_text()             # complete now that the run has ended
+    done = sum(line.startswith("Finished jobid") for line in text.splitlines())
+    assert proc.returncode != 0 and "(100%) done" not in text and done >= 2, f"not interrupted as meant ({done} done)"
     # ... continues where it stopped (after `--unlock`: an interrupted Snakemake keeps its lock);
     # the finished jobs are not run again, the killed ones are (rerun-incomplete)
     assert snakemake(["--unlock", *smoke], tmp_path).returncode == 0
     res = snakemake(["-j2", *smoke], tmp_path)
     assert res.returncode == 0, res.stderr[-3000:]
-    assert _job_counts(res.stdout + res.stderr)["total"] <= total - 4
+    assert _job_counts(res.stdout + res.stderr)["total"] <= total - done
     for f in _figures(tmp_path, SMOKE):
         assert f.stat().st_size > 300, f
     # results record parameters, versions and status
