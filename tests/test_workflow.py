@@ -102,8 +102,8 @@ def test_smoke_workflow_builds_the_figures(tmp_path):
         proc = subprocess.Popen(SNAKEMAKE + ["-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path),
                                              "-j2", *smoke], stdout=out, stderr=subprocess.STDOUT, env=env,
                                 start_new_session=True)
-        # finished jobs counted by their checksum files, not by the log, which can reach the
-        # file late (seen in a Debian 12 chroot: the log showed them only once the run was over)
+        # finished jobs counted by their checksum files, not by the log: in a Debian 12 chroot
+        # an interrupt sent when the log showed 4 finished jobs took effect only after 33 of 37
         deadline = time.time() + 300
         while _checksummed(tmp_path / "results") < 4 and proc.poll() is None and time.time() < deadline:
             time.sleep(0.5)
