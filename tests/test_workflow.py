@@ -82,6 +82,13 @@ def _job_counts(text):
             if len(line.split()) == 2 and line.split()[1].isdigit()}
 
 
+def _terminal_sigint():
+    # SIGINT as a terminal's Ctrl-C finds it: a suite started in the background by a
+    # non-interactive shell (`cmd &`, as CI scripts do) inherits SIGINT ignored, exec keeps it
+    # ignored, and the Snakemake under test and its jobs would then run on to the end
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _checksummed(results):
     """How many results under `results` are complete: a mesh with its .sha256, a run folder
     with its SHA256SUMS."""
@@ -101,9 +108,8 @@ def test_smoke_workflow_builds_the_figures(tmp_path):
     with open(log, "w") as out:
         proc = subprocess.Popen(SNAKEMAKE + ["-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path),
                                              "-j2", *smoke], stdout=out, stderr=subprocess.STDOUT, env=env,
-                                start_new_session=True)
-        # finished jobs counted by their checksum files, not by the log: in a Debian 12 chroot
-        # an interrupt sent when the log showed 4 finished jobs took effect only after 33 of 37
+                                start_new_session=True, preexec_fn=_terminal_sigint)
+        # finished jobs counted by their checksum files (they are complete), not by the log
         deadline = time.time() + 300
         while _checksummed(tmp_path / "results") < 4 and proc.poll() is None and time.time() < deadline:
             time.sleep(0.5)
