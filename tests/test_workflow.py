@@ -89,12 +89,6 @@ def _terminal_sigint():
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
-def _checksummed(results):
-    """How many results under `results` are complete: a mesh with its .sha256, a run folder
-    with its SHA256SUMS."""
-    return len(list(results.rglob("*.sha256"))) + len(list(results.rglob("SHA256SUMS")))
-
-
 def test_smoke_workflow_builds_the_figures(tmp_path):
     """The whole smoke graph, interrupted once and continued; then the figures, the report,
     the cluster profile, nothing left to do, a corrupted result and mesh rebuilt, and exactly
@@ -109,15 +103,16 @@ def test_smoke_workflow_builds_the_figures(tmp_path):
         proc = subprocess.Popen(SNAKEMAKE + ["-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path),
                                              "-j2", *smoke], stdout=out, stderr=subprocess.STDOUT, env=env,
                                 start_new_session=True, preexec_fn=_terminal_sigint)
-        # finished jobs counted by their checksum files (they are complete), not by the log
         deadline = time.time() + 300
-        while _checksummed(tmp_path / "results") < 4 and proc.poll() is None and time.time() < deadline:
+        while (sum(line.startswith("Finished jobid") for line in log.read_text().splitlines()) < 4
+               and proc.poll() is None and time.time() < deadline):
             time.sleep(0.5)
         os.killpg(proc.pid, signal.SIGINT)
         proc.wait(timeout=300)
     text = log.read_text()             # complete now that the run has ended
     done = sum(line.startswith("Finished jobid") for line in text.splitlines())
-    assert proc.returncode != 0 and "(100%) done" not in text and done >= 2, f"not interrupted as meant ({done} done)"
+    assert proc.returncode != 0 and "(100%) done" not in text and done >= 4, \
+        f"not interrupted as meant ({done} done)"
     # ... continues where it stopped (after `--unlock`: an interrupted Snakemake keeps its lock);
     # the finished jobs are not run again, the killed ones are (rerun-incomplete)
     assert snakemake(["--unlock", *smoke], tmp_path).returncode == 0
