@@ -114,3 +114,28 @@ def test_every_cross_crack_reaches_stretch_2(tmp_path, nu, H, h_tip):
     side, t = reach(tmp_path, nu, H, h_tip)
     assert side["status"] == "ok", side["reason"]
     assert t.stretch.iloc[-1] == pytest.approx(2.0)
+
+
+def test_a_tip_mesh_with_a_limit_point_is_replaced_by_a_finer_one(tmp_path):
+    """ν = 0.49, D/H = 20 on h_tip = 0.00125 mm (40 steps) stops at λ = 1.425, where the
+    Jacobian is nearly singular (below 1e-13 of its diagonal) with its mode at the horizontal
+    tip: that tip mesh's limit point. The run solves the case again on 0.8 × h_tip and reaches λ = 2; where both meshes
+    converge, G agrees to 0.1 % (the tip elements sit inside the J plateau)."""
+    case = {"geometry": {"D": 10.0, "H": 0.5, "crack": "cross", "a": 0.1, "h_tip": 0.00125},
+            "material": {"nu": 0.49}, "stretches": {"stop": 2.0, "num": 40}}
+    given = run_jcurve({**case, "solver": {"tip_mesh_retries": 0}}, tmp_path / "given", progress=None)
+    assert given["status"] == "failed" and "its mode largest at (0.09" in given["reason"]
+    ratio = float(given["reason"].split("smallest |eigenvalue| is ")[1].split()[0])
+    assert ratio < 1e-13
+    assert given["last_stretch"] == pytest.approx(1.425)
+    side = run_jcurve(case, tmp_path / "retried", progress=None)
+    assert side["status"] == "ok", side["reason"]
+    assert side["tip_mesh"]["h_tip"] == pytest.approx(0.001)
+    assert [r["h_tip"] for r in side["tip_mesh"]["retries"]] == [0.00125]
+    assert side["tip_mesh"]["retries"][0]["last_stretch"] == pytest.approx(1.425)
+    assert "limit point at λ = 1.4250" in side["reason"]
+    assert (tmp_path / "retried" / "mesh_tip1.msh").exists()
+    old, new = (pd.read_csv(tmp_path / d / "jcurve.csv") for d in ("given", "retried"))
+    assert new.stretch.iloc[-1] == pytest.approx(2.0) and len(new) == 40
+    for col in ("force", "G_H", "G_V"):
+        assert new[col].values[: len(old)] == pytest.approx(old[col].values, rel=1e-3), col

@@ -19,10 +19,12 @@ class InputError(ValueError):
 
 
 class SolveError(RuntimeError):
-    """A load step failed for good; `reason` says why, `last_load` is the last converged load."""
+    """A load step failed for good; `reason` says why, `last_load` is the last converged load,
+    `evidence` what the last converged state looks like (`solver.fem.diagnosis.Evidence`) when
+    the solver examined it."""
 
-    def __init__(self, reason, last_load=None):
-        self.reason, self.last_load = reason, last_load
+    def __init__(self, reason, last_load=None, evidence=None):
+        self.reason, self.last_load, self.evidence = reason, last_load, evidence
         super().__init__(f"solve failed: {reason} (last converged load: {last_load})")
 
 

@@ -85,6 +85,8 @@ def test_an_unwritable_folder_is_refused():
     ("jcurve", ["--set", "=3"], "--set"),
     ("jcurve", ["--set", "material..nu=0.3"], "--set"),
     ("jcurve", ["--set", "solver.max_cutbacks=-1"], "solver.max_cutbacks"),
+    ("jcurve", ["--set", "solver.tip_mesh_retries=6"], "solver.tip_mesh_retries"),
+    ("jcurve", ["--set", "solver.tip_mesh_retries=1.5"], "solver.tip_mesh_retries"),
     ("jcurve", ["--set", "solver.max_iterations=-3"], "solver.max_iterations"),
     ("jcurve", ["--set", "solver.max_iterations=0"], "solver.max_iterations"),
     ("jcurve", ["--set", "geometry.D=1.0e+308"], "geometry.D"),

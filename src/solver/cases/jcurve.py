@@ -21,7 +21,8 @@ JCURVE_DEFAULTS = {
     "stretches": {"stop": 1.5, "num": 40, "values": None},
     "j_domains": [list(d) for d in DEFAULT_DOMAINS],
     "solver": {"rtol": 1e-10, "atol": 1e-10, "max_iterations": 25, "max_cutbacks": 8,
-               "quadrature_degree": None, "time_limit": 3600.0},
+               "quadrature_degree": None, "time_limit": 3600.0,
+               "tip_mesh_retries": 2},
     "output": {"fields": False},
 }
 
@@ -49,6 +50,8 @@ def resolve_jcurve(given, check_j=True):
                  why="successive step halvings; the step never falls below 1e-5")
     check_number(cfg, "solver.quadrature_degree", integer=True, optional=True, low=1, high=12)
     check_number(cfg, "solver.time_limit", positive=True, optional=True)
+    check_number(cfg, "solver.tip_mesh_retries", integer=True, low=0, high=5,
+                 why="solves again on a finer tip mesh when the tip mesh has a limit point")
     if cfg["formulation"] not in ("mixed", "p1", "p2"):
         raise InputError("formulation", cfg["formulation"], "one of mixed, p1, p2")
     if not isinstance(cfg["output"]["fields"], bool):

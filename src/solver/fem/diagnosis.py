@@ -8,12 +8,20 @@ solve, for the reason a failed run records. Called once, when stepping has given
   tip elements lose stability, and no load step, however small, follows the branch.
 """
 
+from dataclasses import dataclass
+
 import numpy as np
 import ufl
 
 import dolfinx.fem as fem
 
 from . import compat as C
+
+#: a Jacobian whose smallest |eigenvalue| is below this fraction of its largest diagonal entry
+#: is nearly singular: the failed ramps of tip meshes with a limit point of their own ended at
+#: 1e-18 to 6e-16, while converging paths stay above 1e-10 at small stretch and near 1e-14 at
+#: λ = 1.5 (docs/findings.md)
+NEAR_SINGULAR = 1e-13
 
 
 def _where(comm, value, point, pick=min):
@@ -67,13 +75,37 @@ def smallest_eigenvalue(solver, iterations=40):
     return result
 
 
-def explain(solver):
-    """One sentence on the last converged state: smallest det F and the Jacobian's
-    singularity, each with where it is."""
+@dataclass(frozen=True)
+class Evidence:
+    """The last converged state of a failed ramp: smallest det F and where (x, y mm), the
+    Jacobian's smallest |eigenvalue| over its largest diagonal entry and where its mode is
+    largest (x, y mm)."""
+
+    det_F: float
+    det_F_at: tuple
+    ratio: float
+    mode_at: tuple
+
+    @property
+    def near_singular(self):
+        return self.ratio < NEAR_SINGULAR
+
+    @property
+    def singular(self):
+        """Is the Jacobian singular to machine precision (the discrete solution bifurcates)?"""
+        return self.ratio < np.finfo(float).eps
+
+    def sentence(self):
+        J, at, m = self.det_F, self.det_F_at, self.mode_at
+        return (f"at the last converged state the smallest det F is {J:.3g} at ({at[0]:.4g}, {at[1]:.4g}) mm "
+                f"and the Jacobian's smallest |eigenvalue| is {self.ratio:.1e} of its largest diagonal entry, "
+                f"its mode largest at ({m[0]:.4g}, {m[1]:.4g}) mm"
+                + ("; the Jacobian is singular to machine precision: the discrete solution bifurcates there "
+                   "(those elements lose stability), so no smaller load step follows it" if self.singular else ""))
+
+
+def diagnose(solver):
+    """The `Evidence` of the solver's current (last converged) state."""
     J, at = smallest_det_F(solver)
     mode_at, ratio = smallest_eigenvalue(solver)
-    return (f"at the last converged state the smallest det F is {J:.3g} at ({at[0]:.4g}, {at[1]:.4g}) mm "
-            f"and the Jacobian's smallest |eigenvalue| is {ratio:.1e} of its largest diagonal entry, "
-            f"its mode largest at ({mode_at[0]:.4g}, {mode_at[1]:.4g}) mm"
-            + ("; the Jacobian is singular to machine precision: the discrete solution bifurcates there "
-               "(those elements lose stability), so no smaller load step follows it" if ratio < np.finfo(float).eps else ""))
+    return Evidence(J, tuple(at), ratio, tuple(mode_at))

@@ -343,15 +343,17 @@ class HyperelasticSolver:
     def ramp(self, targets, on_target=None, **options):
         """Solve at each load of `targets` with cut-backs: see `solver.fem.loading.ramp`. When
         the stepping gives up, the reason says what the last converged state looks like
-        (`solver.fem.diagnosis.explain`: smallest det F, singularity of the Jacobian)."""
+        (`solver.fem.diagnosis`: smallest det F, singularity of the Jacobian; also as the
+        error's `evidence`)."""
         try:
             return loading.ramp(self, targets, on_target, **options)
         except Limit:
             raise
         except SolveError as err:
-            from .diagnosis import explain
+            from .diagnosis import diagnose
 
-            raise SolveError(f"{err.reason}; {explain(self)}", err.last_load) from None
+            evidence = diagnose(self)
+            raise SolveError(f"{err.reason}; {evidence.sentence()}", err.last_load, evidence) from None
 
     # ---------------------------------------------------------------- outputs
     def reaction(self, boundary, component):

@@ -56,6 +56,9 @@ class Run:
     def solve(self, progress):
         raise NotImplementedError
 
+    def ok_reason(self):
+        return "reached the last stretch"
+
     def limit_reason(self, err):
         return err.reason
 
@@ -83,22 +86,12 @@ def execute(run, out_dir, mesh_path=None, progress=print):
     run.prepare(out_dir)
     say = progress if progress and comm.rank == 0 else None
     with atomic_directory(out_dir, comm) as work:
-        mesh_stats = None
-        if mesh_path is None:
-            mesh_path = run.mesh_target(work)
-            if comm.rank == 0 and not Path(mesh_path).exists():
-                mesh_stats = build_mesh(run.geometry, mesh_path)
-            mesh_stats = comm.bcast(mesh_stats, root=0)
-        domain = Domain.from_msh(mesh_path, comm)
-        check_layer_mesh(domain, run.geometry, mesh_path)
-        stats = domain.statistics()
-        if mesh_stats:
-            stats.update({k: v for k, v in mesh_stats.items() if k not in stats})
-        run.mesh_path = Path(mesh_path)
+        run.work = work
+        domain = load_mesh(run, run.geometry, mesh_path or run.mesh_target(work), build=mesh_path is None)
         run.setup(domain)
-        status, reason = "ok", "reached the last stretch"
         try:
             run.solve(say)
+            status, reason = "ok", run.ok_reason()
         except Stop as stop:
             status, reason = stop.status, stop.reason
         except Limit as err:
@@ -108,7 +101,7 @@ def execute(run, out_dir, mesh_path=None, progress=print):
         run.write_fields(work)
         sidecar = {"kind": run.kind, "status": status, "reason": reason,
                    "last_stretch": run.rows[-1]["stretch"] if run.rows else 1.0,
-                   "parameters": run.cfg, "material": run.material.describe(), "mesh": stats,
+                   "parameters": run.cfg, "material": run.material.describe(), "mesh": run.mesh_stats,
                    "columns": run.columns, **run.describe(),
                    "wall_time": time.perf_counter() - t_start, "versions": versions()}
         run.destroy()
@@ -117,6 +110,24 @@ def execute(run, out_dir, mesh_path=None, progress=print):
             write_json(work / run.sidecar_name, sidecar)
     run.finish()
     return sidecar
+
+
+def load_mesh(run, geometry, path, build):
+    """The Domain of the layer mesh at `path` (built there from `geometry` first if `build`
+    and absent), checked against `geometry`; sets run.mesh_path and run.mesh_stats."""
+    comm = run.comm
+    built = None
+    if build:
+        if comm.rank == 0 and not Path(path).exists():
+            built = build_mesh(geometry, path)
+        built = comm.bcast(built, root=0)
+    domain = Domain.from_msh(path, comm)
+    check_layer_mesh(domain, geometry, path)
+    stats = domain.statistics()
+    if built:
+        stats.update({k: v for k, v in built.items() if k not in stats})
+    run.mesh_path, run.mesh_stats = Path(path), stats
+    return domain
 
 
 def record_invalid(kind, columns, case, out_dir, reason):

@@ -5,8 +5,16 @@ Output directory:
                statistics per λ (a column that does not apply is left out: no NaN)
   jcurve.json  the sidecar (solver.run.driver) with the tips, units, dofs and timings
   mesh.msh     when the case meshed itself; fields.xdmf (u, p at the last λ) on request
+  mesh_tip<k>.msh  the tip meshes of the retries, when the given tip mesh had a limit point
+
+A tip mesh can have a limit point of its own: its tip elements lose stability at a stretch that
+the continuum solution passes (the Jacobian nearly singular, `diagnosis.NEAR_SINGULAR`, with
+its mode within the h_tip plateau of a tip; docs/findings.md). Then the case is solved again from λ = 1 on a tip mesh TIP_MESH_FACTOR times
+finer, up to `solver.tip_mesh_retries` times; the table is that of the last mesh (one mesh for
+the whole curve) and the sidecar's `tip_mesh` lists every attempt.
 """
 
+import dataclasses
 import time
 
 from mpi4py import MPI
@@ -14,7 +22,12 @@ from mpi4py import MPI
 from ..cases import jcurve as case_keys
 from ..layer.cracks import arm_tips
 from ..layer.jcurve import LayerJCurve
-from .driver import Run, execute
+from ..errors import Limit, SolveError
+from .driver import Run, execute, load_mesh
+
+#: h_tip of a retry over that of the mesh before it: G changes by about 0.02 % between the two
+#: (first-order convergence, 0.1 % from 0.0025 to 0.00125 mm), while the tip elements differ
+TIP_MESH_FACTOR = 0.8
 
 UNITS = {"stretch": "-", "force": "N/mm (per unit depth, full layer)", "G": "N/mm", "G_J_m2": "J/m^2",
          "spread": "(max-min)/|mean| over J domains",
@@ -53,6 +66,7 @@ def row_dict(row, h, v, extra_tips):
 
 class JCurveRun(Run):
     kind, table, sidecar_name = "jcurve", "jcurve.csv", "jcurve.json"
+    attempts = ()      # the tip meshes given up on: {"h_tip", "last_stretch", "reason"} each
 
     def setup(self, domain):
         sc = self.cfg["solver"]
@@ -68,6 +82,19 @@ class JCurveRun(Run):
     def solve(self, progress):
         sc = self.cfg["solver"]
         deadline = None if sc["time_limit"] is None else time.perf_counter() + sc["time_limit"]
+        self.attempts = []
+        while True:
+            try:
+                return self._ramp(progress, deadline)
+            except Limit:
+                raise
+            except SolveError as err:
+                if len(self.attempts) >= sc["tip_mesh_retries"] or not self._tip_mesh_limit(err):
+                    raise
+                self._retry_on_finer_tip_mesh(err, progress)
+
+    def _ramp(self, progress, deadline):
+        sc = self.cfg["solver"]
 
         def record(row):
             d = row_dict(row, self.h, self.v, self.extra)
@@ -79,6 +106,33 @@ class JCurveRun(Run):
 
         self.case.ramp(case_keys.stretches(self.cfg), record, max_cutbacks=sc["max_cutbacks"],
                        deadline=deadline)
+
+    def _tip_mesh_limit(self, err):
+        """Did the ramp stop where the tip elements lose stability (a limit point of this tip
+        mesh, not of the continuum problem)?"""
+        ev = err.evidence
+        return bool(ev and ev.near_singular and any(
+            abs(complex(*ev.mode_at) - complex(*t.point)) <= self.geometry.r_plateau for t in self.case.tips))
+
+    def _retry_on_finer_tip_mesh(self, err, progress):
+        h = self.geometry.h_tip
+        last = self.rows[-1]["stretch"] if self.rows else 1.0
+        self.attempts.append({"h_tip": h, "last_stretch": last, "reason": err.reason})
+        finer = float(f"{h * TIP_MESH_FACTOR:.6g}")
+        if progress:
+            progress(f"the tip mesh h_tip = {h:g} mm has a limit point at λ = {last:.4f} (its tip "
+                     f"elements lose stability); solving again from λ = 1 on h_tip = {finer:g} mm")
+        self.case.destroy()
+        self.geometry = dataclasses.replace(self.geometry, h_tip=finer)
+        self.rows = []
+        self.setup(load_mesh(self, self.geometry, self.work / f"mesh_tip{len(self.attempts)}.msh", build=True))
+
+    def ok_reason(self):
+        if not self.attempts:
+            return super().ok_reason()
+        first = self.attempts[0]
+        return (f"reached the last stretch on h_tip = {self.geometry.h_tip:g} mm; the given tip mesh "
+                f"(h_tip = {first['h_tip']:g} mm) has a limit point at λ = {first['last_stretch']:.4f}")
 
     def write_fields(self, work):
         if self.cfg["output"]["fields"]:
@@ -96,7 +150,8 @@ class JCurveRun(Run):
                 "tips": [{"name": x.name, "point": list(x.point), "direction": list(x.direction),
                           "symmetry_factor": x.symmetry_factor, "r_max": x.r_max} for x in t],
                 "timings": dict(self.case.solver.timings), "solver_stats": dict(self.case.solver.stats),
-                "faces_overlap": bool(self.case.has_faces and any(r["min_face_gap"] < 0 for r in self.rows))}
+                "faces_overlap": bool(self.case.has_faces and any(r["min_face_gap"] < 0 for r in self.rows)),
+                "tip_mesh": {"h_tip": self.geometry.h_tip, "retries": list(self.attempts)}}
 
     def destroy(self):
         self.case.destroy()
