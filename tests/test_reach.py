@@ -139,3 +139,31 @@ def test_a_tip_mesh_with_a_limit_point_is_replaced_by_a_finer_one(tmp_path):
     assert new.stretch.iloc[-1] == pytest.approx(2.0) and len(new) == 40
     for col in ("force", "G_H", "G_V"):
         assert new[col].values[: len(old)] == pytest.approx(old[col].values, rel=1e-3), col
+
+
+def test_only_a_nearly_singular_mode_at_a_tip_counts_as_a_tip_mesh_limit_point():
+    """The retry's rule (no solve needed): a nearly singular Jacobian (below 1e-13 of its
+    diagonal) whose mode lies within the h_tip plateau of a tip; a failure after retries names
+    every tip mesh that stopped."""
+    from types import SimpleNamespace
+
+    from solver.errors import SolveError
+    from solver.fem.diagnosis import Evidence
+    from solver.layer.geometry import LayerGeometry
+    from solver.run.jcurve import JCurveRun
+
+    geom = LayerGeometry(h_tip=0.001)          # plateau 10 h_tip = 0.01 mm; tips at (0.1, 0), (0, 0.1)
+    run = SimpleNamespace(geometry=geom, case=SimpleNamespace(tips=geom.tips()))
+
+    def limit(ratio, at):
+        err = SolveError("Newton did not converge", 0.4, Evidence(0.01, at, ratio, at))
+        return JCurveRun._tip_mesh_limit(run, err)
+
+    assert limit(5.6e-16, (0.0988, 0.0)) and limit(1e-17, (0.0, 0.105))
+    assert not limit(1e-10, (0.0988, 0.0))            # not singular: a hard step, not a limit point
+    assert not limit(1e-17, (0.5, 0.3))               # singular away from the tips
+    assert not JCurveRun._tip_mesh_limit(run, SolveError("z solve did not converge", 0.4))
+    run.attempts = [{"h_tip": 0.00125, "last_stretch": 1.4375, "reason": "…"}]
+    reason = JCurveRun.failure_reason(run, SolveError("Newton did not converge", 0.4))
+    assert reason == ("Newton did not converge (on h_tip = 0.001 mm; the coarser tip meshes stopped "
+                      "too: h_tip = 0.00125 mm at λ = 1.4375)")

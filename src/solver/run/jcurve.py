@@ -9,9 +9,10 @@ Output directory:
 
 A tip mesh can have a limit point of its own: its tip elements lose stability at a stretch that
 the continuum solution passes (the Jacobian nearly singular, `diagnosis.NEAR_SINGULAR`, with
-its mode within the h_tip plateau of a tip; docs/findings.md). Then the case is solved again from λ = 1 on a tip mesh TIP_MESH_FACTOR times
-finer, up to `solver.tip_mesh_retries` times; the table is that of the last mesh (one mesh for
-the whole curve) and the sidecar's `tip_mesh` lists every attempt.
+its mode within the h_tip plateau of a tip; docs/findings.md). Then the case is solved again
+from λ = 1 on a tip mesh TIP_MESH_FACTOR times finer, up to `solver.tip_mesh_retries` times;
+the table is that of the last mesh (one mesh for the whole curve) and the sidecar's `tip_mesh`
+lists every attempt.
 """
 
 import dataclasses
@@ -126,6 +127,13 @@ class JCurveRun(Run):
         self.geometry = dataclasses.replace(self.geometry, h_tip=finer)
         self.rows = []
         self.setup(load_mesh(self, self.geometry, self.work / f"mesh_tip{len(self.attempts)}.msh", build=True))
+
+    def failure_reason(self, err):
+        if not self.attempts:
+            return err.reason
+        before = ", ".join(f"h_tip = {a['h_tip']:g} mm at λ = {a['last_stretch']:.4f}" for a in self.attempts)
+        return (f"{err.reason} (on h_tip = {self.geometry.h_tip:g} mm; the coarser tip meshes stopped "
+                f"too: {before})")
 
     def ok_reason(self):
         if not self.attempts:
