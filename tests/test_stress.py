@@ -45,10 +45,11 @@ def test_nu_up_to_0_49999_converges_to_the_incompressible_limit(tmp_path):
 
 def test_stretching_until_the_tip_elements_bifurcate_ends_with_a_clear_status(tmp_path):
     """At ν = 0.4995 the near-tip det F → 0 (docs/findings.md, "Near-tip compression").
-    Stretched on past λ = 2 on a coarse tip mesh, the tip elements lose stability: the run stops
-    with status failed and says where (smallest det F, the Jacobian singular to machine
-    precision, its mode at the horizontal tip); the rows before stay."""
-    side, t = jc(tmp_path, "far", stretches={"stop": 3.0, "num": 40})
+    Stretched on past λ = 2 on a coarse tip mesh, the tip elements lose stability: without the
+    finer tip meshes of the retry, the run stops with status failed and says where (smallest
+    det F, the Jacobian singular to machine precision, its mode at the horizontal tip); the rows
+    before stay."""
+    side, t = jc(tmp_path, "far", stretches={"stop": 3.0, "num": 40}, solver={"tip_mesh_retries": 0})
     assert side["status"] == "failed"
     reason = side["reason"]
     assert "Newton did not converge" in reason and "smallest det F" in reason and "bifurcates" in reason, reason
