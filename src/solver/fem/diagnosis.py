@@ -18,9 +18,10 @@ import dolfinx.fem as fem
 from . import compat as C
 
 #: a Jacobian whose smallest |eigenvalue| is below this fraction of its largest diagonal entry
-#: is nearly singular: the failed ramps of tip meshes with a limit point of their own ended at
-#: 1e-18 to 6e-16, while converging paths stay above 1e-10 at small stretch and near 1e-14 at
-#: λ = 1.5 (docs/findings.md)
+#: is nearly singular. The ramps stopped by a tip mesh's limit point ended at 4e-19 to 6e-16;
+#: along a converging path the ratio falls with the near-tip compression (1e-10 at λ = 1.05,
+#: 7e-15 at λ = 1.5 on the centre cross crack; docs/findings.md), so a stop at large stretch
+#: counts as nearly singular too: retrying it on a finer tip mesh costs one run, no result
 NEAR_SINGULAR = 1e-13
 
 
