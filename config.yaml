@@ -64,13 +64,12 @@ jcurves:
       geometry: {D: 10.0, H: 2.0, a: 0.1}
       material: {law: neo-hookean, mu: 1.0, nu: 0.4995}
       stretches: {stop: 2.0}
-    # The near-plate cross crack needs the paper's tip mesh at every fidelity: on h_tip = 0.0025 mm
-    # its discrete path has a limit point at λ = 1.424 (no load step converges beyond; the
-    # Jacobian turns singular with its mode at the lower vertical tip), on 0.00125 mm it reaches
-    # λ = 2 (docs/findings.md).
+    # The near-plate cross crack's quick tip mesh (h_tip = 0.0025 mm) has a limit point of its
+    # own near λ = 1.42: the run solves it again on 0.002 mm, which reaches λ = 2
+    # (docs/robustness.md, "Tip meshes with a limit point of their own").
     cases:
       - {geometry.crack: cross}
-      - {geometry.crack: cross-near-plate, geometry.d: 0.1, geometry.h_tip: 0.00125}
+      - {geometry.crack: cross-near-plate, geometry.d: 0.1}
   fig5:
     base:
       geometry: {D: 10.0, crack: cross, a: 0.1}

@@ -42,7 +42,6 @@ class Run:
     def __init__(self, cfg, geometry, material, comm=MPI.COMM_WORLD):
         self.cfg, self.geometry, self.material, self.comm = cfg, geometry, material, comm
         self.rows, self.columns = [], []
-        self.mesh_built = False           # meshed here, so the mesh may need rebuilding
 
     def prepare(self, out_dir):
         pass
@@ -77,6 +76,22 @@ class Run:
     def finish(self):
         pass
 
+    def load_mesh(self, geometry, path, build):
+        """The Domain of the layer mesh at `path` (built there from `geometry` first if `build`
+        and absent), checked against `geometry`; sets `mesh_path` and `mesh_stats`."""
+        built = None
+        if build:
+            if self.comm.rank == 0 and not Path(path).exists():
+                built = build_mesh(geometry, path)
+            built = self.comm.bcast(built, root=0)
+        domain = Domain.from_msh(path, self.comm)
+        check_layer_mesh(domain, geometry, path)
+        stats = domain.statistics()
+        if built:
+            stats.update({k: v for k, v in built.items() if k not in stats})
+        self.mesh_path, self.mesh_stats = Path(path), stats
+        return domain
+
 
 def execute(run, out_dir, mesh_path=None, progress=print):
     """Run `run` into `out_dir` (module docstring); returns the sidecar dict."""
@@ -87,7 +102,7 @@ def execute(run, out_dir, mesh_path=None, progress=print):
     say = progress if progress and comm.rank == 0 else None
     with atomic_directory(out_dir, comm) as work:
         run.work = work
-        domain = load_mesh(run, run.geometry, mesh_path or run.mesh_target(work), build=mesh_path is None)
+        domain = run.load_mesh(run.geometry, mesh_path or run.mesh_target(work), build=mesh_path is None)
         run.setup(domain)
         try:
             run.solve(say)
@@ -110,24 +125,6 @@ def execute(run, out_dir, mesh_path=None, progress=print):
             write_json(work / run.sidecar_name, sidecar)
     run.finish()
     return sidecar
-
-
-def load_mesh(run, geometry, path, build):
-    """The Domain of the layer mesh at `path` (built there from `geometry` first if `build`
-    and absent), checked against `geometry`; sets run.mesh_path and run.mesh_stats."""
-    comm = run.comm
-    built = None
-    if build:
-        if comm.rank == 0 and not Path(path).exists():
-            built = build_mesh(geometry, path)
-        built = comm.bcast(built, root=0)
-    domain = Domain.from_msh(path, comm)
-    check_layer_mesh(domain, geometry, path)
-    stats = domain.statistics()
-    if built:
-        stats.update({k: v for k, v in built.items() if k not in stats})
-    run.mesh_path, run.mesh_stats = Path(path), stats
-    return domain
 
 
 def record_invalid(kind, columns, case, out_dir, reason):

@@ -24,7 +24,7 @@ from ..cases import jcurve as case_keys
 from ..layer.cracks import arm_tips
 from ..layer.jcurve import LayerJCurve
 from ..errors import Limit, SolveError
-from .driver import Run, execute, load_mesh
+from .driver import Run, execute
 
 #: h_tip of a retry over that of the mesh before it: G changes by about 0.02 % between the two
 #: (first-order convergence, 0.1 % from 0.0025 to 0.00125 mm), while the tip elements differ
@@ -126,7 +126,7 @@ class JCurveRun(Run):
         self.case.destroy()
         self.geometry = dataclasses.replace(self.geometry, h_tip=finer)
         self.rows = []
-        self.setup(load_mesh(self, self.geometry, self.work / f"mesh_tip{len(self.attempts)}.msh", build=True))
+        self.setup(self.load_mesh(self.geometry, self.work / f"mesh_tip{len(self.attempts)}.msh", build=True))
 
     def failure_reason(self, err):
         if not self.attempts:
