@@ -38,17 +38,21 @@ def j_at(tmp, nu, lam):
 @pytest.mark.parametrize("nu", [0.25, 0.4995])
 def test_phase_field_grows_the_arm_the_paper_says(tmp_path, nu):
     """ν = 0.4995: the vertical arm grows stably and the run stops at 0.02 mm of growth. ν = 0.25:
-    the horizontal arm runs unstably, in one step at λ = 1.33, past the end of the refined path
-    (0.2 mm beyond the tip) into cells that do not resolve ε, and the run says so and stops
-    (status "unresolved", the cell named): the first growth is known, the length it ran is the
-    mesh's."""
+    the horizontal arm runs unstably at λ = 1.33: it runs by 0.02 mm on the refined path in the
+    step's staggered passes and then on into cells that do not resolve ε, and the run stops
+    there and says so (the step is not converged: the first growth is known, its length is not)."""
     side = run_phasefield(case(nu), tmp_path / "pf", progress=None)
+    assert side["status"] == "ok", side["reason"]
     if nu == 0.25:
-        assert side["status"] == "unresolved", side["reason"]
-        assert "does not resolve ε = 0.02 mm" in side["reason"] and "at λ = 1.33" in side["reason"]
+        assert "the H arm had run by" in side["reason"] and "at fixed λ = 1.33" in side["reason"]
+        assert "ran on into cells that do not resolve ε" in side["reason"]
+        running = side["running_step"]
+        assert running["stretch"] == pytest.approx(1.33) and running["running_arm"] == "H"
+        assert running["growth_H"] >= 0.02 and running["growth_V"] == 0.0
+        assert side["last_stretch"] == pytest.approx(1.32)      # the running step is not tabled
     else:
-        assert side["status"] == "ok", side["reason"]
         assert side["reason"] == "an arm grew by 0.02 mm"
+        assert side["running_step"] is None
     first = side["first_growth"]
     assert first["arm"] == GROWING_ARM[nu]
     gH, gV = j_at(tmp_path, nu, first["stretch"])

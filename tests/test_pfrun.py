@@ -147,27 +147,61 @@ def test_poker_chip_without_precrack_nucleates_at_the_centre(tmp_path):
     assert (df[df.stretch < first.stretch].min_z > 0.9).all()
 
 
-def test_natural_rubber_layer_nucleates_near_the_plate_and_grows_vertically(tmp_path):
+def _natural_rubber(refine, out):
+    """The paper's Fig. 1(e) layer (natural rubber, D/H = 5, no pre-crack) refined along
+    `refine`, run to λ = 1.11 into `out`: (sidecar, history)."""
+    case = {"geometry": {"crack": "none", "D": 10.0, "H": 2.0, "refine": refine},
+            "material": {"mu": 0.59, "nu": 0.4995},
+            "fracture": {"Gc": 0.2, "sigma_ts": 2.0, "sigma_hs": 1.5, "eps": 0.02, "h_over_eps": 0.33},
+            "stretches": {"values": [1.07, 1.08, 1.09, 1.1, 1.105, 1.11]},
+            "output": {"fields": False, "picture": False}}
+    side = run_phasefield(case, out, progress=None)
+    return side, pd.read_csv(out / "history.csv")
+
+
+@pytest.fixture(scope="module")
+def natural_rubber(tmp_path_factory):
+    """Refined by hand where the crack goes: the axis and a line below the plate."""
+    return _natural_rubber([[0.0, 0.0, 0.0, 0.98], [0.0, 0.97, 0.5, 0.97]], tmp_path_factory.mktemp("nr") / "nr")
+
+
+def test_natural_rubber_layer_nucleates_near_the_plate_and_grows_vertically(natural_rubber):
     """The paper's Fig. 1(e): a natural-rubber layer with D/H = 5 (μ = 0.59 MPa, σ_hs = 1.5 MPa,
     Gent's cavitation pressure 5μ/2; σ_ts = 2 MPa) nucleates on the axis near the plate, not at
     the centre of the mid-plane (y = 0) nor at the free-edge corner (x = D/2), and the crack
     then grows vertically, along the load. Measured here: z < 0.5 first at (0, 0.89) mm
     (λ = 1.1); at λ = 1.11 the broken zone is 0.14 mm tall and 0.05 mm wide (half). In the
     workflow (finer λ steps, refined over 1.5 mm): (0, 0.90) mm, and 0.26 × 0.08 mm at 1.12."""
-    case = {"geometry": {"crack": "none", "D": 10.0, "H": 2.0,
-                         "refine": [[0.0, 0.0, 0.0, 0.98], [0.0, 0.97, 0.5, 0.97]]},
-            "material": {"mu": 0.59, "nu": 0.4995},
-            "fracture": {"Gc": 0.2, "sigma_ts": 2.0, "sigma_hs": 1.5, "eps": 0.02, "h_over_eps": 0.33},
-            "stretches": {"values": [1.07, 1.08, 1.09, 1.1, 1.105, 1.11]},
-            "output": {"fields": False, "picture": False}}
-    side = run_phasefield(case, tmp_path / "nr", progress=None)
+    side, df = natural_rubber
     assert side["status"] == "ok", side["reason"]
-    df = pd.read_csv(tmp_path / "nr" / "history.csv")
+    assert side["refinement"]["meshes"] == []
     first = df[df.min_z < 0.5].iloc[0]
     assert first.min_z_x < 2 * side["h_paths"]
     assert 0.7 < first.min_z_y < 0.95          # plate at y = 1, mid-plane at y = 0
     last = df.iloc[-1]
     assert last.growth_V > 0.05 and last.growth_V > 2 * last.growth_H
+
+
+def test_a_crack_nucleated_off_the_refined_mesh_is_refined_and_the_run_stays_ok(natural_rubber, tmp_path):
+    """The same layer refined only along the mid-plane, where it does not break: its crack
+    nucleates near the plate in cells of 0.28 mm (`unresolved` at λ = 1.105), and the run is
+    solved again on a mesh refined where that damage went. It ends `ok` and agrees with the
+    mesh refined by hand: the same nucleation point (within 2h), force within 0.5 % and the
+    broken zone's height within 5 % at every λ (measured: 0.13 % and 2.7 %)."""
+    side, df = _natural_rubber([[0.0, 0.0, 1.5, 0.0]], tmp_path / "auto")
+    assert side["status"] == "ok", side["reason"]
+    meshes = side["refinement"]["meshes"]
+    assert len(meshes) == 1 and meshes[0]["last_stretch"] == pytest.approx(1.105)
+    assert "does not resolve ε" in meshes[0]["reason"] and "solved again" in side["reason"]
+    assert side["mesh"]["n_cells"] > meshes[0]["n_cells"]
+    hand_side, hand = natural_rubber
+    h = hand_side["h_paths"]
+    first, first_hand = df[df.min_z < 0.5].iloc[0], hand[hand.min_z < 0.5].iloc[0]
+    assert first.stretch == first_hand.stretch
+    assert np.hypot(first.min_z_x - first_hand.min_z_x, first.min_z_y - first_hand.min_z_y) < 2 * h
+    assert df.force.values == pytest.approx(hand.force.values, rel=5e-3)
+    grown = hand.growth_V > 0
+    assert df.growth_V[grown].values == pytest.approx(hand.growth_V[grown].values, rel=0.05)
 
 
 def test_axisymmetric_poker_chip_nucleates_at_the_centre_later(tmp_path):

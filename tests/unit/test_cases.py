@@ -28,6 +28,8 @@ SHORT = {"geometry": {"crack": "cross", "a": 0.1, "D": 4.0, "H": 1.0},
     ({"fracture": {"sigma_hs_scatter": {"size": 0.1}}}, "fracture.sigma_hs_scatter"),
     ({"kinematics": "axisymmetric"}, "geometry.crack"),        # the cross's V arm is on the axis
     ({"solver": {"tol_z": -1e-4}}, "solver.tol_z"),
+    ({"solver": {"refine_passes": 6}}, "solver.refine_passes"),
+    ({"solver": {"refine_passes": 1.5}}, "solver.refine_passes"),
     ({"solver": {"time_limit": 0}}, "solver.time_limit"),
     ({"geometry": {"precrack": "slit"}}, "geometry.precrack"),
     ({"geometry": {"precrack": "band", "crack": "cross-near-plate", "d": 0.3}}, "geometry.precrack"),

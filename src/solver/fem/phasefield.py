@@ -59,6 +59,10 @@ class PhaseFieldSolver:
         self.deadline = None     # time.perf_counter() past which a solve raises TimeLimit
         self.max_total_passes = None   # staggered passes (all steps, all attempts) before PassLimit
         self.passes_used = 0
+        # called after every staggered pass with (load t of the step, largest broken extents of
+        # the step so far in mm, pass number): a run may end a step whose crack runs at fixed
+        # load (by raising)
+        self.on_pass = None
         self.max_growth = opts.max_growth
         self.max_z_halvings = int(opts.max_z_halvings)
         self.hold_broken = bool(opts.hold_broken)
@@ -239,6 +243,8 @@ class PhaseFieldSolver:
                           "(Newton u %d, z %d)", t, k, change, *self.coords[i], self.z.x.array.min(),
                           u_its, z_its)
             self._attempt_extent = tuple(map(max, self._attempt_extent, self.broken_extent()))
+            if self.on_pass is not None:
+                self.on_pass(t, self._attempt_extent, k)
             if change < self.tol_z:
                 return k
             if accel is not None:   # extrapolate the fixed point z = G(z), kept in bounds
@@ -364,6 +370,10 @@ class PhaseFieldSolver:
             i = np.flatnonzero(broken)[np.argmax(self._cell_h[broken])]
             local = (float(self._cell_h[i]), *map(float, self.coords[self._cell_dofs[i]].mean(axis=0)))
         return max(self.comm.allgather(local), key=lambda v: v[0])
+
+    def damaged_cells(self, below):
+        """Vertex coordinates (n, 3, 2), mm, of the owned cells with a vertex where z < below."""
+        return self.coords[self._cell_dofs[(self.z.x.array[self._cell_dofs] < below).any(axis=1)]]
 
     def snapshot(self):
         """z and u at the P1 nodes of a serial run: {X (n, 2) mm, u (n, 2) mm, z (n,), tri (m, 3)}

@@ -47,6 +47,7 @@ class Checkpoint:
         if error:
             raise InputError("--out", str(out_dir), error)
         self.n = comm.bcast(max(self._steps(complete=False), default=0), root=0)
+        self.meta = {}          # what the run saved beside the rows (save's `meta`), once loaded
 
     @staticmethod
     def _ours(p):
@@ -89,10 +90,12 @@ class Checkpoint:
             arrays, ok = None, False
         if not self.comm.allreduce(ok, op=MPI.LAND):
             return None
+        self.meta = state.get("meta") or {}
         return state["rows"], state["load"], arrays
 
-    def save(self, rows, load, **arrays):
-        """Save the completed step (collective): every rank's arrays and the rows, as one unit."""
+    def save(self, rows, load, meta=None, **arrays):
+        """Save the completed step (collective): every rank's arrays, the rows and `meta` (a
+        JSON-able dict, `self.meta` after `load`), as one unit."""
         self.n += 1
         part = self._step_dir(self.n, partial=True)
         if self.comm.rank == 0:
@@ -102,11 +105,22 @@ class Checkpoint:
         self.comm.barrier()
         if self.comm.rank == 0:
             (part / "state.json").write_text(json.dumps(
-                {"key": self.key, "ranks": self.comm.size, "load": load, "rows": rows}, default=float))
+                {"key": self.key, "ranks": self.comm.size, "load": load, "rows": rows,
+                 "meta": meta or {}}, default=float))
             part.rename(self._step_dir(self.n))
             for p in self.dir.iterdir():       # older steps, partial ones, the legacy layout
                 m = _STEP.match(p.name)
                 if (m and (int(m[1]) < self.n or m[2])) or _LEGACY.match(p.name):
+                    shutil.rmtree(p) if p.is_dir() else p.unlink()
+        self.comm.barrier()
+
+    def discard_steps(self):
+        """Remove the saved steps (collective), keeping the folder and its mesh: the run starts
+        again on another mesh, which it writes to `mesh_path` next."""
+        self.comm.barrier()
+        if self.comm.rank == 0 and self.dir.is_dir():
+            for p in self.dir.iterdir():
+                if _STEP.match(p.name) or _LEGACY.match(p.name):
                     shutil.rmtree(p) if p.is_dir() else p.unlink()
         self.comm.barrier()
 

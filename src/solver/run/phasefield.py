@@ -14,7 +14,9 @@ Output directory:
   fields.xdmf      z and u at the last λ (output.fields)
   snapshot.npz     z and u at the nodes (serial runs): what the figures' contour panels draw
   z.png            z on the reference and on the deformed configuration (serial runs)
-  mesh.msh         the mesh of the run
+  mesh.msh         the mesh of the run (the last one, when the run was refined)
+
+A crack that leaves the mesh that resolves ε is handled by the rules of `run.resolution`.
 """
 
 import math
@@ -36,6 +38,7 @@ from ..physics.nucleation import make_nucleation, patch_factors
 from ..plots.zfield import picture
 from .driver import Run, Stop, execute
 from .driver import record_invalid as _record_invalid
+from .resolution import ResolutionRules
 
 COLUMNS = ["stretch", "force", "elastic_energy", "dissipated_energy", "extent_x", "extent_y",
            "growth_H", "growth_V", "leading_arm", "min_z", "min_z_x", "min_z_y", "h_broken", "passes",
@@ -64,7 +67,7 @@ def arm_growth(a, extent_x, extent_y):
     return gh, gv, lead
 
 
-class PhaseFieldRun(Run):
+class PhaseFieldRun(ResolutionRules, Run):
     kind, table, sidecar_name = "phasefield", "history.csv", "phasefield.json"
 
     def prepare(self, out_dir):
@@ -74,6 +77,7 @@ class PhaseFieldRun(Run):
         if self.comm.rank == 0 and self.resumed is None:
             self.ckpt.mesh_path.unlink(missing_ok=True)    # a mesh of other parameters
         self.comm.barrier()
+        self.restore_refinement(self.ckpt.meta)     # a refined mesh's paths, when resumed on it
 
     def mesh_target(self, work):
         return self.ckpt.mesh_path       # kept with the checkpoint, so a resumed run reuses it
@@ -110,6 +114,8 @@ class PhaseFieldRun(Run):
             import time
             pf.deadline = time.perf_counter() + sc["time_limit"]
         pf.max_total_passes = sc["max_total_passes"]
+        if cfg["stop"]["arm_growth"] is not None:
+            pf.on_pass = self._stop_if_running
         if self.resumed is not None:
             self.rows, load, arrays = self.resumed
             pf.restore(load, **arrays)
@@ -141,7 +147,7 @@ class PhaseFieldRun(Run):
             progress(f"λ = {row['stretch']:.4f}  force = {row['force']:.4g} {self.force_unit}  growth H/V = "
                      f"{gh:.3g}/{gv:.3g} mm  min z = {row['min_z']:.3f}  passes {st.newton_iterations}"
                      f"  {st.wall_time:.1f} s")
-        self.ckpt.save(self.rows, t, **pf.state())
+        self.ckpt.save(self.rows, t, meta=self.refinement_state(), **pf.state())
         if h_broken > fr["eps"] / 2.0:
             # the crack has left the mesh that resolves ε (an unstable run past the refined
             # path, or a crack nucleated elsewhere): what follows would be the mesh's, not ε's
@@ -154,9 +160,12 @@ class PhaseFieldRun(Run):
     def _stop_if_grown(self, row):
         growth = self.cfg["stop"]["arm_growth"]
         if growth is not None and max(row["growth_H"], row["growth_V"]) >= growth:
-            raise Stop("ok", f"an arm grew by {growth:g} mm")
+            raise Stop("ok", f"an arm grew by {growth:g} mm{self._refined()}")
 
-    def solve(self, progress):
+    def growth(self, extent):
+        return arm_growth(self.crack_a, *extent)
+
+    def _ramp(self, progress):
         pf = self.pf
         if progress and self.resumed is not None:
             progress(f"resuming from the checkpoint at λ = {1.0 + self.resumed[1]:.4f} "
@@ -183,7 +192,7 @@ class PhaseFieldRun(Run):
             if lead != "none":
                 why += (f"; in the (unconverged) passes of the failed step the {lead} arm ran by "
                         f"{max(gh, gv):.3g} mm")
-        return why
+        return why + self._refined()
 
     def write_fields(self, work):
         pf = self.pf
@@ -201,13 +210,17 @@ class PhaseFieldRun(Run):
 
     def describe(self):
         pf = self.pf
+        running = self.running_step
         return {"resumed_from": None if self.resumed is None else 1.0 + self.resumed[1],
                 "first_growth": next(({"stretch": r["stretch"], "arm": r["leading_arm"]}
-                                      for r in self.rows if r["leading_arm"] != "none"), None),
+                                      for r in self.rows if r["leading_arm"] != "none"),
+                                     running and {"stretch": running["stretch"], "arm": running["running_arm"]}),
+                "running_step": running,
                 "failed_step": getattr(self, "failed_step", None), "kinematics": self.cfg["kinematics"],
                 "force_unit": self.force_unit, "nucleation": self.nuc.describe(), "h_paths": self.h,
                 "stats": {**pf.stats, **pf.elastic.stats}, "timings": pf.timings,
-                "irreversibility": self.cfg["fracture"]["irreversibility"]}
+                "irreversibility": self.cfg["fracture"]["irreversibility"],
+                "refinement": {"added_paths": [list(p) for p in self.added], "meshes": list(self.refinements)}}
 
     def destroy(self):
         self.pf.destroy()
