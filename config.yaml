@@ -99,8 +99,10 @@ jcurves:
       - {geometry.a: 0.45}
 
 # Phase-field studies (cases of `solver phasefield`). A run stops once an arm has grown by
-# stop.arm_growth (what its figure needs) or when its budget of staggered passes
-# (solver.max_total_passes, all steps and attempts) is used up, recorded as status "budget".
+# stop.arm_growth (what its figure needs; also within a step whose crack then runs on past the
+# refined mesh) or when its budget of staggered passes (solver.max_total_passes, all steps,
+# attempts and meshes) is used up, recorded as status "budget". A crack that leaves the mesh
+# that resolves ε makes the run start again on a mesh refined where it went (docs/cases.md).
 # No wall-time limit (time_limit: null): what a figure shows must not depend on how busy the
 # machine was. The quick runs use at most ~700 passes.
 phasefield:

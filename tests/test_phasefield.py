@@ -192,3 +192,29 @@ def test_broken_cell_size_is_the_longest_edge_in_the_broken_zone():
     assert h == pytest.approx(np.hypot(0.02, 0.05), rel=1e-9)
     assert np.hypot(x - 0.6, y - 0.1) < 0.05      # a cell touching the broken node
     pf.destroy()
+
+
+def test_a_broken_zone_away_from_the_pre_crack_is_not_its_growth():
+    """A pre-crack along y = 0.1 from x = 0 to 0.2 mm of the 1 × 0.2 mm bar: a broken band from
+    its tip to x = 0.4 is its growth (extent 0.4 from the origin), while a broken patch
+    0.6 ≤ x ≤ 0.8 that does not touch it is a crack nucleated elsewhere: not counted in the
+    extents, and reported with its centre (0.7, 0.1) and size 0.2 × 0.1 mm. Exact on the
+    nodes of the 0.02 × 0.05 mm grid (broken points within 0.5 h of the pre-crack count as
+    touching it)."""
+    pf = PhaseFieldSolver(rectangle_domain(L=1.0, H=0.2, nx=50, ny=4), MODEL, BAR_BCS, origin=(0.0, 0.1))
+    pf.precrack = ([(0.0, 0.1, 0.2, 0.1)], 0.01)
+    X = pf.coords
+    on_line = np.abs(X[:, 1] - 0.1) < 1e-9
+    band = on_line & (X[:, 0] > 0.2 - 1e-9) & (X[:, 0] < 0.4 + 1e-9)
+    patch = (X[:, 0] > 0.6 - 1e-9) & (X[:, 0] < 0.8 + 1e-9) & (X[:, 1] > 0.05 - 1e-9) & (X[:, 1] < 0.15 + 1e-9)
+    for broken, extent, away_x in ((patch, (0.0, 0.0), 0.7), (band | patch, (0.4, 0.0), 0.7),
+                                   (band, (0.4, 0.0), None)):
+        pf.z.x.array[:] = np.where(broken, 0.0, 1.0)
+        assert pf.broken_extent() == pytest.approx(extent, abs=1e-9)
+        away = pf.broken_elsewhere()
+        if away_x is None:
+            assert away is None
+        else:
+            assert (away["x"], away["y"], away["size_x"], away["size_y"]) == pytest.approx(
+                (away_x, 0.1, 0.2, 0.1), abs=1e-9)
+    pf.destroy()

@@ -70,3 +70,20 @@ def test_cell_points_fill_a_coarse_triangle():
     lam = np.linalg.solve(np.c_[b - a, c - a], (pts - a).T).T
     assert lam.min() >= -1e-12 and lam.sum(axis=1).max() <= 1 + 1e-12
     assert cell_points(np.zeros((0, 3, 2)), spacing).shape == (0, 2)
+
+
+def test_components_split_a_broken_zone_into_what_hangs_together():
+    """Two chains of points, one touching a seed: only that chain is attached to it; the
+    pointer-jumping labels agree with a plain flood fill on a long path."""
+    from solver.fem.meshmetrics import components, connected_to
+
+    n = 500
+    chain = np.c_[np.arange(n - 1), np.arange(1, n)]
+    chain = chain[chain[:, 0] != 299]              # 0..299 and 300..499
+    label = components(n, chain)
+    assert (label[:300] == 0).all() and (label[300:] == 300).all()
+    seeds = np.zeros(n, dtype=bool)
+    seeds[450] = True
+    attached = connected_to(np.zeros((n, 2)), chain, seeds)
+    assert not attached[:300].any() and attached[300:].all()
+    assert components(3, np.zeros((0, 2))).tolist() == [0, 1, 2]

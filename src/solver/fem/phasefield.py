@@ -35,7 +35,7 @@ from . import compat as C
 from .anderson import Anderson
 from .elasticity import HyperelasticSolver
 from .staggered import StaggeredOptions
-from .meshmetrics import distance_to_segments, longest_edges
+from .meshmetrics import connected_to, distance_to_segments, longest_edges
 
 log = logging.getLogger(__name__)
 
@@ -67,6 +67,9 @@ class PhaseFieldSolver:
         self.max_z_halvings = int(opts.max_z_halvings)
         self.hold_broken = bool(opts.hold_broken)
         self.origin = None if origin is None else tuple(origin)
+        # (segments [(x0, y0, x1, y1)], touch mm) of a pre-crack: the broken zone's extents are
+        # of its part attached to them (broken_parts); None: of every broken point
+        self.precrack = None
         self.failed_extent = None         # largest broken extents seen in failed steps since the last success
         self.acceleration, self.anderson_depth = opts.acceleration, int(opts.anderson_depth)
         self.switch_mode, self.max_switch_rounds = opts.switch, int(opts.max_switch_rounds)
@@ -140,6 +143,10 @@ class PhaseFieldSolver:
         # zone on a mesh that resolves ε?
         self._cell_dofs = C.cell_dofs(self.Vz)[: msh.topology.index_map(msh.topology.dim).size_local]
         self._cell_h = longest_edges(self.coords, self._cell_dofs)
+        # the longest edge of the (local) cells around each dof, mm
+        every = C.cell_dofs(self.Vz)
+        self._node_h = np.zeros(len(self.coords))
+        np.maximum.at(self._node_h, every, longest_edges(self.coords, every)[:, None])
         self.current_load = 0.0
         self.last_iterations = 0
         self.stats = {"passes": 0, "u_newton": 0, "z_newton": 0, "z_halvings": 0}
@@ -342,12 +349,64 @@ class PhaseFieldSolver:
         return {k: self.comm.allreduce(fem.assemble_scalar(f), op=MPI.SUM)
                 for k, f in self.energy_forms.items()}
 
-    def broken_extent(self, origin=None, z=None):
-        """(extent along x, extent along y) of the broken zone z < 0.05, mm (0 when nothing is
-        broken), of the current z or of the dof array z: its reach from `origin` (default: the
-        solver's), or, when the solver has no origin (no pre-crack), its size max − min."""
+    def broken_parts(self, z=None):
+        """(attached, elsewhere): masks over the owned z dofs of the broken points (z < 0.05) of
+        the current z or the dof array z that hang together, through cells broken along an edge,
+        with the pre-crack (`self.precrack` = (segments, touch): within touch mm of a segment
+        [(x0, y0, x1, y1)]), and of the others: a crack nucleated away from it. Without
+        `precrack` every broken point is attached. Collective (the broken points are gathered)."""
+        zb = (self.z.x.array if z is None else z) < BROKEN
+        n = self.n_owned
+        if self.precrack is None:
+            return zb[:n], np.zeros(n, dtype=bool)
+        segments, touch = self.precrack
+        cd = self._cell_dofs
+        pairs = np.concatenate([cd[:, [i, j]][zb[cd[:, i]] & zb[cd[:, j]]] for i, j in ((0, 1), (1, 2), (2, 0))])
+        mine = np.flatnonzero(zb)
+        # points are matched across ranks by their coordinates (the same mesh file on all)
+        xy = np.concatenate(self.comm.allgather(self.coords[mine]))
+        if len(xy) == 0:
+            return zb[:n], np.zeros(n, dtype=bool)
+        ends = np.concatenate(self.comm.allgather(self.coords[pairs.reshape(-1)].reshape(-1, 2, 2)))
+        keys, index = np.unique(np.round(np.concatenate([xy, ends.reshape(-1, 2)]) * 1e9).astype(np.int64),
+                                axis=0, return_inverse=True)
+        index = index.reshape(-1)
+        attached = connected_to(keys, index[len(xy):].reshape(-1, 2),
+                                distance_to_segments(keys / 1e9, segments) <= touch)
+        owned_broken = zb[:n]
+        at = np.zeros(n, dtype=bool)
+        at[owned_broken] = attached[index[np.searchsorted(mine, np.flatnonzero(owned_broken)) + self._offset(len(mine))]]
+        return at, owned_broken & ~at
+
+    def _offset(self, count):
+        """Where this rank's rows start in an allgather of `count` rows per rank."""
+        return sum(self.comm.allgather(count)[: self.comm.rank])
+
+    def broken_elsewhere(self, h_max=None):
+        """The broken points not attached to the pre-crack (`broken_parts`; with h_max (mm) only
+        those whose cells are all at most h_max long): {"x", "y" (the centre of their bounding
+        box, mm), "size_x", "size_y" (its sides, mm)}, or None when there are none."""
+        where = self.broken_parts()[1]
+        if h_max is not None:
+            where &= self._node_h[: self.n_owned] <= h_max
+        X = self.coords[: self.n_owned][where]
+        lo = [self.comm.allreduce(float(X[:, i].min(initial=np.inf)), op=MPI.MIN) for i in (0, 1)]
+        hi = [self.comm.allreduce(float(X[:, i].max(initial=-np.inf)), op=MPI.MAX) for i in (0, 1)]
+        if hi[0] < lo[0]:
+            return None
+        return {"x": 0.5 * (lo[0] + hi[0]), "y": 0.5 * (lo[1] + hi[1]),
+                "size_x": hi[0] - lo[0], "size_y": hi[1] - lo[1]}
+
+    def broken_extent(self, origin=None, z=None, h_max=None):
+        """(extent along x, extent along y) of the broken zone z < 0.05 attached to the
+        pre-crack (`broken_parts`), mm (0 when nothing is broken), of the current z or of the
+        dof array z: its reach from `origin` (default: the solver's), or, when the solver has no
+        origin (no pre-crack), its size max − min. With h_max (mm): only of the points whose
+        cells are all at most h_max long."""
         origin = self.origin if origin is None else origin
-        zb = (self.z.x.array if z is None else z)[: self.n_owned] < BROKEN
+        zb = self.broken_parts(z)[0]
+        if h_max is not None:
+            zb &= self._node_h[: self.n_owned] <= h_max
         X = self.coords[: self.n_owned][zb]
         if origin is None:
             ext = []

@@ -44,6 +44,10 @@ def panel_contours(sf, spec, studies):
         first = side.get("first_growth")
         outcome = (f"{ARM_NAMES[first['arm']]} arm grows first at λ = {first['stretch']:.3f}"
                    if first else "no growth")
+        away = side.get("nucleated_elsewhere")
+        if away:
+            outcome = (f"{outcome if first else 'no arm grows'}; a crack nucleates at x = {away['x']:.2f} mm"
+                       f", λ = {away['stretch']:.3f}")
         if run.case["geometry"]["crack"] == "none" and len(run.table):
             last = run.table.iloc[-1]     # nucleation: where z is smallest
             outcome = f"min z = {last.min_z:.2f} at (x, y) = ({last.min_z_x:.2f}, {last.min_z_y:.2f}) mm"
@@ -112,9 +116,12 @@ def panel_prediction(sf, spec, studies):
         f = flat(run.case)
         match = [j for j in jruns if all(str(flat(j.case).get(k)) == str(f.get(k)) for k in _MATCH)]
         first = run.sidecar.get("first_growth")
+        away = run.sidecar.get("nucleated_elsewhere")
         row = {"case": label, "status": run.status,
                "pf_arm": first["arm"] if first else "none",
                "pf_stretch": first["stretch"] if first else np.nan,
+               "pf_nucleated_x": away["x"] if away else np.nan,
+               "pf_nucleated_stretch": away["stretch"] if away else np.nan,
                "predicted_arm": "no J-curve", "lambda_c": np.nan}
         if match:
             lc, arm, ratio = critical_stretch(match[0].table, run.case["fracture"]["Gc"])

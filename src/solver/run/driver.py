@@ -32,8 +32,8 @@ class Stop(Exception):
 
 
 class Run:
-    """One run kind; `execute` calls, in this order: `prepare(out_dir)`, `mesh_target(work)`
-    (where to mesh when no --mesh is given), `setup(domain)`, `solve(progress)` (raises Stop,
+    """One run kind; `execute` calls, in this order: `prepare(out_dir)`, `mesh_source(given,
+    work)` (the mesh to load: --mesh, or built at `mesh_target(work)`), `setup(domain)`, `solve(progress)` (raises Stop,
     SolveError or TimeLimit to end early), `write_fields(work)`, `describe()` (the kind's
     sidecar entries), `destroy()`, then `finish()` once the result is in place."""
 
@@ -48,6 +48,10 @@ class Run:
 
     def mesh_target(self, work):
         return Path(work) / "mesh.msh"
+
+    def mesh_source(self, given, work):
+        """(path, build): the mesh --mesh gave, else the one built at mesh_target(work)."""
+        return (given, False) if given is not None else (self.mesh_target(work), True)
 
     def setup(self, domain):
         raise NotImplementedError
@@ -102,7 +106,7 @@ def execute(run, out_dir, mesh_path=None, progress=print):
     say = progress if progress and comm.rank == 0 else None
     with atomic_directory(out_dir, comm) as work:
         run.work = work
-        domain = run.load_mesh(run.geometry, mesh_path or run.mesh_target(work), build=mesh_path is None)
+        domain = run.load_mesh(run.geometry, *run.mesh_source(mesh_path, work))
         run.setup(domain)
         try:
             run.solve(say)

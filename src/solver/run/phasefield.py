@@ -77,7 +77,7 @@ class PhaseFieldRun(ResolutionRules, Run):
         if self.comm.rank == 0 and self.resumed is None:
             self.ckpt.mesh_path.unlink(missing_ok=True)    # a mesh of other parameters
         self.comm.barrier()
-        self.restore_refinement(self.ckpt.meta)     # a refined mesh's paths, when resumed on it
+        self.restore_state(self.ckpt.meta)     # a refined mesh's paths, when resumed on it
 
     def mesh_target(self, work):
         return self.ckpt.mesh_path       # kept with the checkpoint, so a resumed run reuses it
@@ -121,6 +121,8 @@ class PhaseFieldRun(ResolutionRules, Run):
             pf.restore(load, **arrays)
         a = 0.0 if cfg["geometry"]["crack"] == "none" else cfg["geometry"]["a"]
         self.crack_a = (a, a)
+        if cfg["geometry"]["crack"] != "none":   # arm growth is of the damage attached to it
+            pf.precrack = ([seg[:4] for seg in crack_segments(cfg)], 2.0 * h)
         if cfg["geometry"]["precrack"] != "geometric":
             # growth is measured from the band's own broken extent (its core reaches a + h)
             band = pf.crack_band(crack_segments(cfg))
@@ -147,7 +149,7 @@ class PhaseFieldRun(ResolutionRules, Run):
             progress(f"λ = {row['stretch']:.4f}  force = {row['force']:.4g} {self.force_unit}  growth H/V = "
                      f"{gh:.3g}/{gv:.3g} mm  min z = {row['min_z']:.3f}  passes {st.newton_iterations}"
                      f"  {st.wall_time:.1f} s")
-        self.ckpt.save(self.rows, t, meta=self.refinement_state(), **pf.state())
+        self.ckpt.save(self.rows, t, meta=self.resume_state(), **pf.state())
         if h_broken > fr["eps"] / 2.0:
             # the crack has left the mesh that resolves ε (an unstable run past the refined
             # path, or a crack nucleated elsewhere): what follows would be the mesh's, not ε's
@@ -155,6 +157,7 @@ class PhaseFieldRun(ResolutionRules, Run):
                        f"{h_broken:.3g} mm at (x, y) = ({hx:.3g}, {hy:.3g}) mm, which does not "
                        f"resolve ε = {fr['eps']:g} mm (h <= ε/2 needed); the rows up to here "
                        f"are kept; refine there (geometry.refine, geometry.path_length)")
+        self._stop_if_nucleated(row)
         self._stop_if_grown(row)
 
     def _stop_if_grown(self, row):
@@ -214,8 +217,9 @@ class PhaseFieldRun(ResolutionRules, Run):
         return {"resumed_from": None if self.resumed is None else 1.0 + self.resumed[1],
                 "first_growth": next(({"stretch": r["stretch"], "arm": r["leading_arm"]}
                                       for r in self.rows if r["leading_arm"] != "none"),
-                                     running and {"stretch": running["stretch"], "arm": running["running_arm"]}),
-                "running_step": running,
+                                     running and running.get("running_arm") and
+                                     {"stretch": running["stretch"], "arm": running["running_arm"]}),
+                "running_step": running, "nucleated_elsewhere": self.nucleated,
                 "failed_step": getattr(self, "failed_step", None), "kinematics": self.cfg["kinematics"],
                 "force_unit": self.force_unit, "nucleation": self.nuc.describe(), "h_paths": self.h,
                 "stats": {**pf.stats, **pf.elastic.stats}, "timings": pf.timings,

@@ -5,7 +5,9 @@ elsewhere), so that no result is the coarse mesh's:
 * refined where the crack went: the case is solved again from λ = 1 on a mesh that also has
   h = (h/ε)·ε over the cells where z < REFINE_BELOW and a margin around them
   (`solver.layer.refinement`), up to `solver.refine_passes` times; the table is that of the
-  last mesh, the sidecar's `refinement` lists every mesh given up on. Then `unresolved`.
+  last mesh, the sidecar's `refinement` lists every mesh given up on. Then `unresolved`. The
+  refined meshes are built from the case's geometry (a mesh given by --mesh is used until the
+  first refinement) and kept with the checkpoint, so that a resumed run goes on on its mesh.
 * a running crack ends a run that waits for an arm growth: an arm that has run by
   `stop.arm_growth` on the resolved mesh in the passes of a step, and then cannot finish the
   step there (it runs on into coarse cells or is still running after `solver.max_passes`),
@@ -33,43 +35,80 @@ class ResolutionRules:
     added = ()           # refine paths added where damage went ((x0, y0, x1, y1, h), ...)
     refinements = ()     # the meshes given up on: {"last_stretch", "reason", "n_cells", "added"}
     running_step = None  # the step stopped in its passes with its arm running (_stop_if_running)
-    _reached = None      # where the arm reached stop.arm_growth in the passes of the step so far
+    _reached = None      # what the passes of the step so far have shown (_stop_if_running)
+    nucleated = None     # the first crack seen away from the pre-crack: {"stretch", "x", "y", ...}
 
-    def restore_refinement(self, meta):
-        """Take up the refinement saved in a checkpoint's `meta` (refinement_state)."""
+    def restore_state(self, meta):
+        """Take up what a checkpoint's `meta` saved (resume_state): the refinement, the crack
+        nucleated away from the pre-crack."""
         self.refinements = list(meta.get("refinements", []))
         self._add_paths(tuple(map(tuple, meta.get("added", []))))
+        self.nucleated = meta.get("nucleated")
 
-    def refinement_state(self):
-        return {"added": [list(p) for p in self.added], "refinements": self.refinements}
+    def mesh_source(self, given, work):
+        # resumed on a refined mesh: that one (kept with the checkpoint), not --mesh
+        return (self.ckpt.mesh_path, True) if self.added else super().mesh_source(given, work)
+
+    def resume_state(self):
+        return {"added": [list(p) for p in self.added], "refinements": self.refinements,
+                "nucleated": self.nucleated}
 
     def _add_paths(self, paths):
         self.added = tuple(self.added) + tuple(paths)
         self.geometry = dataclasses.replace(self.geometry, refine_paths=self.geometry.refine_paths + tuple(paths))
 
     def _stop_if_running(self, t, extent, passes):
-        """End the run in the passes of a step whose arm has run by stop.arm_growth on the mesh
-        that resolves ε and then cannot finish the step there: it runs on into cells that do not
-        resolve ε, or is still running after solver.max_passes (unstable growth, the passes
-        following the crack about one element each). What the run waits for is known then; a
-        step that converges is tabled and stops the run as before."""
-        growth = self.cfg["stop"]["arm_growth"]
-        gh, gv, lead = self.growth(extent)
-        resolved = self.pf.broken_cell_size()[0] <= self.cfg["fracture"]["eps"] / 2.0
+        """End the run in the passes of a step that has shown what the run waits for on the
+        mesh that resolves ε (an arm grown by stop.arm_growth, or a crack nucleated away from
+        the pre-crack) and then cannot finish the step there: the damage runs on into cells
+        that do not resolve ε, or still runs after solver.max_passes (unstable growth, the
+        passes following the crack about one element each). A step that converges is tabled
+        and ends the run as before."""
+        limit = self.cfg["fracture"]["eps"] / 2.0
+        resolved = self.pf.broken_cell_size()[0] <= limit
         key = [1.0 + t, len(self.rows)]          # this attempt at this step
         if self._reached is not None and self._reached["attempt"] != key:
             self._reached = None
-        if self._reached is None and resolved and max(gh, gv) >= growth:
-            self._reached = {"attempt": key, "stretch": 1.0 + t, "growth_H": gh, "growth_V": gv,
-                             "running_arm": lead, "passes": passes}
+        if self._reached is None:
+            # on the resolved mesh only: one z update can break the path and the coarse cells
+            # beyond at once, and damage on coarse cells is the mesh's
+            gh, gv, lead = self.growth(extent if resolved else self.pf.broken_extent(h_max=limit))
+            elsewhere = self.pf.broken_elsewhere(h_max=limit)
+            if max(gh, gv) >= self.cfg["stop"]["arm_growth"]:
+                self._reached = {"what": "arm", "growth_H": gh, "growth_V": gv, "running_arm": lead}
+            elif elsewhere is not None:
+                self._reached = {"what": "nucleated", **elsewhere}
+            if self._reached is not None:
+                self._reached.update(attempt=key, stretch=1.0 + t, passes=passes)
         if self._reached is None or (resolved and passes < self.cfg["solver"]["max_passes"]):
             return
         r = self.running_step = {k: v for k, v in self._reached.items() if k != "attempt"}
-        how = "ran on into cells that do not resolve ε" if not resolved else f"was still running after {passes}"
-        raise Stop("ok", f"an arm grew by {growth:g} mm: the {r['running_arm']} arm had run by "
-                         f"{max(r['growth_H'], r['growth_V']):.3g} mm at fixed λ = {r['stretch']:.5g} after "
-                         f"{r['passes']} staggered passes and {how}{' passes' * resolved} (unstable "
-                         f"growth; that step's state is not converged and not in the table){self._refined()}")
+        how = ("ran on into cells that do not resolve ε" if not resolved
+               else f"was still running after {passes} passes")
+        if r["what"] == "nucleated":
+            self.nucleated = self.nucleated or {k: r[k] for k in ("stretch", "x", "y", "size_x", "size_y")}
+            shown = self._nucleated_text(r)
+        else:
+            shown = (f"an arm grew by {self.cfg['stop']['arm_growth']:g} mm: the {r['running_arm']} arm had "
+                     f"run by {max(r['growth_H'], r['growth_V']):.3g} mm")
+        raise Stop("ok", f"{shown} at fixed λ = {r['stretch']:.5g} after {r['passes']} staggered passes, "
+                         f"and the damage {how} (unstable growth; that step's state is not converged and "
+                         f"not in the table){self._refined()}")
+
+    def _nucleated_text(self, e):
+        return (f"a crack nucleated away from the pre-crack, at (x, y) = ({e['x']:.3g}, {e['y']:.3g}) mm "
+                f"(broken over {e['size_x']:.2g} × {e['size_y']:.2g} mm), before either arm grew by "
+                f"{self.cfg['stop']['arm_growth']:g} mm")
+
+    def _stop_if_nucleated(self, row):
+        """After a converged step: note a crack nucleated away from the pre-crack, and end a run
+        that waits for an arm growth (which arm grows is then no longer the question)."""
+        e = self.pf.broken_elsewhere()
+        if e is None:
+            return
+        self.nucleated = self.nucleated or {"stretch": row["stretch"], **e}
+        if self.cfg["stop"]["arm_growth"] is not None:
+            raise Stop("ok", f"{self._nucleated_text(e)}, at λ = {row['stretch']:.5g}{self._refined()}")
 
     def solve(self, progress):
         while True:
@@ -78,8 +117,7 @@ class ResolutionRules:
             except Stop as stop:
                 if stop.status != "unresolved":
                     raise
-                if (len(self.refinements) >= self.cfg["solver"]["refine_passes"]
-                        or self.mesh_path != self.ckpt.mesh_path):     # a --mesh given is the user's
+                if len(self.refinements) >= self.cfg["solver"]["refine_passes"]:
                     raise Stop(stop.status, stop.reason + self._refined()) from None
                 self._refine_where_damaged(stop, progress)
 
@@ -99,13 +137,16 @@ class ResolutionRules:
         if progress:
             progress(f"the crack left the mesh that resolves ε at λ = {self.rows[-1]['stretch']:.4f}; "
                      f"solving again from λ = 1 on a mesh refined where it went ({len(paths)} paths)")
+        used = pf.passes_used
         pf.destroy()
         self._add_paths(paths)
         self.rows, self.resumed = [], None
+        self.nucleated = self._reached = None
         self.ckpt.discard_steps()
         if self.comm.rank == 0:
             self.ckpt.mesh_path.unlink(missing_ok=True)      # this run's own mesh, replaced
         self.setup(self.load_mesh(self.geometry, self.ckpt.mesh_path, build=True))
+        self.pf.passes_used = used           # solver.max_total_passes bounds every mesh's passes
 
     def ok_reason(self):
         return super().ok_reason() + self._refined()
