@@ -16,7 +16,8 @@ MAX_WINDOW_ASPECT = 2.5     # a cut-out wider than this (width/height) has its y
 def _window(run, deformed=False):
     """Cut-out (x0, x1, y0, y1) in mm near the cracks (of the deformed configuration if
     `deformed`). Without pre-crack: the whole thickness, and along x twice the reach of the
-    damage (z < 0.5; the whole model while there is none)."""
+    damage (z < 0.5; the whole model while there is none); with a crack nucleated away from
+    the pre-crack: the whole thickness out to 1.15 times the damage's reach."""
     X, z = shown_nodes(run.snapshot, deformed)
     g = run.case["geometry"]
     x0, x1, y0, y1 = X[:, 0].min(), X[:, 0].max(), X[:, 1].min(), X[:, 1].max()
@@ -24,6 +25,9 @@ def _window(run, deformed=False):
         if (z < 0.5).any():
             x1 = min(x1, x0 + max(2.0 * (X[z < 0.5, 0].max() - x0), y1 - y0))
         return x0, x1, y0, y1
+    if run.sidecar.get("nucleated_elsewhere") and (z < 0.5).any():
+        # a crack nucleated away from the pre-crack: the strip from the centre out past it
+        return x0, min(x1, x0 + 1.15 * (X[z < 0.5, 0].max() - x0)), y0, y1
     h = run.table
     grown = max(h.growth_H.max(), h.growth_V.max()) if len(h) else 0.0
     r = min(max(3.0 * (g["a"] + grown), 0.25), x1 - x0, y1 - y0)
@@ -46,8 +50,8 @@ def panel_contours(sf, spec, studies):
                    if first else "no growth")
         away = side.get("nucleated_elsewhere")
         if away:
-            outcome = (f"{outcome if first else 'no arm grows'}; a crack nucleates at x = {away['x']:.2f} mm"
-                       f", λ = {away['stretch']:.3f}")
+            outcome = (f"{outcome if first else 'no arm grows'}\na crack nucleates at x = {away['x']:.2f} mm,"
+                       f" λ = {away['stretch']:.3f}")
         if run.case["geometry"]["crack"] == "none" and len(run.table):
             last = run.table.iloc[-1]     # nucleation: where z is smallest
             outcome = f"min z = {last.min_z:.2f} at (x, y) = ({last.min_z_x:.2f}, {last.min_z_y:.2f}) mm"
