@@ -361,7 +361,8 @@ class PhaseFieldSolver:
             return zb[:n], np.zeros(n, dtype=bool)
         segments, touch = self.precrack
         cd = self._cell_dofs
-        pairs = np.concatenate([cd[:, [i, j]][zb[cd[:, i]] & zb[cd[:, j]]] for i, j in ((0, 1), (1, 2), (2, 0))])
+        pairs = np.concatenate([cd[:, [i, j]][zb[cd[:, i]] & zb[cd[:, j]]]
+                                for i, j in ((0, 1), (1, 2), (2, 0))])
         mine = np.flatnonzero(zb)
         # points are matched across ranks by their coordinates (the same mesh file on all)
         xy = np.concatenate(self.comm.allgather(self.coords[mine]))
@@ -375,7 +376,8 @@ class PhaseFieldSolver:
                                 distance_to_segments(keys / 1e9, segments) <= touch)
         owned_broken = zb[:n]
         at = np.zeros(n, dtype=bool)
-        at[owned_broken] = attached[index[np.searchsorted(mine, np.flatnonzero(owned_broken)) + self._offset(len(mine))]]
+        rows = np.searchsorted(mine, np.flatnonzero(owned_broken)) + self._offset(len(mine))
+        at[owned_broken] = attached[index[rows]]
         return at, owned_broken & ~at
 
     def _offset(self, count):

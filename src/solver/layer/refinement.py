@@ -46,7 +46,8 @@ def cell_points(triangles, spacing):
 def damage_paths(points, h, plateau, bounds):
     """Refine paths ((x0, y0, x1, y1, h), ...) covering the damaged `points` (n, 2) with the
     mesh size h (mm). plateau: the half-width of a path's h plateau (mm); bounds: (xmin, xmax,
-    ymin, ymax) of the model, mm (the segments are clipped to it). Empty when there are no points. ValueError if more than MAX_SEGMENTS are needed."""
+    ymin, ymax) of the model, mm (the segments are clipped to it). Empty when there are no
+    points; ValueError if more than MAX_SEGMENTS are needed."""
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     if points.size == 0:
         return ()

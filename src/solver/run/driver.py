@@ -33,9 +33,10 @@ class Stop(Exception):
 
 class Run:
     """One run kind; `execute` calls, in this order: `prepare(out_dir)`, `mesh_source(given,
-    work)` (the mesh to load: --mesh, or built at `mesh_target(work)`), `setup(domain)`, `solve(progress)` (raises Stop,
-    SolveError or TimeLimit to end early), `write_fields(work)`, `describe()` (the kind's
-    sidecar entries), `destroy()`, then `finish()` once the result is in place."""
+    work)` (the mesh to load: --mesh, or built at `mesh_target(work)`), `setup(domain)`,
+    `solve(progress)` (raises Stop, SolveError or TimeLimit to end early), `write_fields(work)`,
+    `describe()` (the kind's sidecar entries), `destroy()`, then `finish()` once the result is
+    in place."""
 
     kind = table = sidecar_name = None
 

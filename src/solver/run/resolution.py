@@ -55,7 +55,8 @@ class ResolutionRules:
 
     def _add_paths(self, paths):
         self.added = tuple(self.added) + tuple(paths)
-        self.geometry = dataclasses.replace(self.geometry, refine_paths=self.geometry.refine_paths + tuple(paths))
+        self.geometry = dataclasses.replace(self.geometry,
+                                            refine_paths=self.geometry.refine_paths + tuple(paths))
 
     def _stop_if_running(self, t, extent, passes):
         """End the run in the passes of a step that has shown what the run waits for on the
@@ -126,7 +127,8 @@ class ResolutionRules:
         pf, geom = self.pf, self.geometry
         h = geom.refine_paths[0][4]
         plateau = geom.r_plateau * h / geom.h_tip
-        damaged = np.concatenate(self.comm.allgather(cell_points(pf.damaged_cells(REFINE_BELOW), plateau / 4.0)))
+        mine = cell_points(pf.damaged_cells(REFINE_BELOW), plateau / 4.0)
+        damaged = np.concatenate(self.comm.allgather(mine))
         try:
             paths = damage_paths(damaged, h, plateau, geom.bounds())
             dataclasses.replace(geom, refine_paths=geom.refine_paths + paths).validate()
