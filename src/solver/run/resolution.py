@@ -1,6 +1,6 @@
 """What a phase-field run does when its crack leaves the mesh that resolves ε (the broken zone
 reaches a cell longer than ε/2: an unstable run past the refined path, or a crack nucleated
-elsewhere), so that no result is the coarse mesh's:
+elsewhere) or the pre-crack, so that no result is the coarse mesh's:
 
 * refined where the crack went: the case is solved again from λ = 1 on a mesh that also has
   h = (h/ε)·ε over the cells where z < REFINE_BELOW and a margin around them
@@ -12,6 +12,9 @@ elsewhere), so that no result is the coarse mesh's:
   `stop.arm_growth` on the resolved mesh in the passes of a step, and then cannot finish the
   step there (it runs on into coarse cells or is still running after `solver.max_passes`),
   ends the run `ok` at that λ, the step's growth in the sidecar's `running_step`.
+* a crack nucleated away from the pre-crack (broken points apart from the zone attached to
+  it, `PhaseFieldSolver.broken_parts`) is noted in the sidecar's `nucleated_elsewhere` and
+  ends a run that waits for an arm growth: which arm grows is then no longer the question.
 
 `ResolutionRules` is a mixin of `PhaseFieldRun`: it uses the run's `cfg`, `rows`, `geometry`,
 `pf` (the PhaseFieldSolver), `ckpt` (its Checkpoint), `mesh_path`, `mesh_stats`, `load_mesh`,
