@@ -60,8 +60,8 @@ class PhaseFieldSolver:
         self.max_total_passes = None   # staggered passes (all steps, all attempts) before PassLimit
         self.passes_used = 0
         # called after every staggered pass with (load t of the step, largest broken extents of
-        # the step so far in mm, pass number): a run may end a step whose crack runs at fixed
-        # load (by raising)
+        # the step so far in mm, pass number, broken_parts of the pass): a run may end a step
+        # whose crack runs at fixed load (by raising)
         self.on_pass = None
         self.max_growth = opts.max_growth
         self.max_z_halvings = int(opts.max_z_halvings)
@@ -249,9 +249,10 @@ class PhaseFieldSolver:
                 log.debug("λ−1 = %.6g pass %d: max|Δz| = %.3g at (%.4f, %.4f), min z = %.4f "
                           "(Newton u %d, z %d)", t, k, change, *self.coords[i], self.z.x.array.min(),
                           u_its, z_its)
-            self._attempt_extent = tuple(map(max, self._attempt_extent, self.broken_extent()))
+            parts = self.broken_parts()         # gathered once per pass, used by all below
+            self._attempt_extent = tuple(map(max, self._attempt_extent, self.broken_extent(parts=parts)))
             if self.on_pass is not None:
-                self.on_pass(t, self._attempt_extent, k)
+                self.on_pass(t, self._attempt_extent, k, parts)
             if change < self.tol_z:
                 return k
             if accel is not None:   # extrapolate the fixed point z = G(z), kept in bounds
@@ -384,11 +385,12 @@ class PhaseFieldSolver:
         """Where this rank's rows start in an allgather of `count` rows per rank."""
         return sum(self.comm.allgather(count)[: self.comm.rank])
 
-    def broken_elsewhere(self, h_max=None):
-        """The broken points not attached to the pre-crack (`broken_parts`; with h_max (mm) only
-        those whose cells are all at most h_max long): {"x", "y" (the centre of their bounding
-        box, mm), "size_x", "size_y" (its sides, mm)}, or None when there are none."""
-        where = self.broken_parts()[1]
+    def broken_elsewhere(self, h_max=None, parts=None):
+        """The broken points not attached to the pre-crack (`broken_parts`, or the given
+        `parts` of the current z; with h_max (mm) only those whose cells are all at most h_max
+        long): {"x", "y" (the centre of their bounding box, mm), "size_x", "size_y" (its sides,
+        mm)}, or None when there are none."""
+        where = (self.broken_parts() if parts is None else parts)[1].copy()
         if h_max is not None:
             where &= self._node_h[: self.n_owned] <= h_max
         X = self.coords[: self.n_owned][where]
@@ -399,14 +401,14 @@ class PhaseFieldSolver:
         return {"x": 0.5 * (lo[0] + hi[0]), "y": 0.5 * (lo[1] + hi[1]),
                 "size_x": hi[0] - lo[0], "size_y": hi[1] - lo[1]}
 
-    def broken_extent(self, origin=None, z=None, h_max=None):
+    def broken_extent(self, origin=None, z=None, h_max=None, parts=None):
         """(extent along x, extent along y) of the broken zone z < 0.05 attached to the
         pre-crack (`broken_parts`), mm (0 when nothing is broken), of the current z or of the
         dof array z: its reach from `origin` (default: the solver's), or, when the solver has no
         origin (no pre-crack), its size max − min. With h_max (mm): only of the points whose
-        cells are all at most h_max long."""
+        cells are all at most h_max long. `parts`: broken_parts of the current z, if known."""
         origin = self.origin if origin is None else origin
-        zb = self.broken_parts(z)[0]
+        zb = (self.broken_parts(z) if parts is None else parts)[0].copy()
         if h_max is not None:
             zb &= self._node_h[: self.n_owned] <= h_max
         X = self.coords[: self.n_owned][zb]

@@ -108,20 +108,23 @@ class Checkpoint:
                 {"key": self.key, "ranks": self.comm.size, "load": load, "rows": rows,
                  "meta": meta or {}}, default=float))
             part.rename(self._step_dir(self.n))
-            for p in self.dir.iterdir():       # older steps, partial ones, the legacy layout
-                m = _STEP.match(p.name)
-                if (m and (int(m[1]) < self.n or m[2])) or _LEGACY.match(p.name):
-                    shutil.rmtree(p) if p.is_dir() else p.unlink()
+            self._delete_steps(before=self.n)   # older steps, partial ones, the legacy layout
         self.comm.barrier()
+
+    def _delete_steps(self, before=None):
+        """Rank 0: remove the step folders (those numbered below `before` and the partial ones,
+        or all) and the legacy layout's files; nothing else."""
+        for p in self.dir.iterdir():
+            m = _STEP.match(p.name)
+            if (m and (before is None or int(m[1]) < before or m[2])) or _LEGACY.match(p.name):
+                shutil.rmtree(p) if p.is_dir() else p.unlink()
 
     def discard_steps(self):
         """Remove the saved steps (collective), keeping the folder and its mesh: the run starts
         again on another mesh, which it writes to `mesh_path` next."""
         self.comm.barrier()
         if self.comm.rank == 0 and self.dir.is_dir():
-            for p in self.dir.iterdir():
-                if _STEP.match(p.name) or _LEGACY.match(p.name):
-                    shutil.rmtree(p) if p.is_dir() else p.unlink()
+            self._delete_steps()
         self.comm.barrier()
 
     def remove(self):

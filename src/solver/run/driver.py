@@ -81,6 +81,13 @@ class Run:
     def finish(self):
         pass
 
+    def restart(self, geometry, path):
+        """Solve again from λ = 1 on the mesh of `geometry` built at `path` (a retry on
+        another mesh): the solver is destroyed, the rows dropped, `setup` run on the new mesh."""
+        self.destroy()
+        self.geometry, self.rows = geometry, []
+        self.setup(self.load_mesh(geometry, path, build=True))
+
     def load_mesh(self, geometry, path, build):
         """The Domain of the layer mesh at `path` (built there from `geometry` first if `build`
         and absent), checked against `geometry`; sets `mesh_path` and `mesh_stats`."""

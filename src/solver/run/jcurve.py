@@ -123,10 +123,8 @@ class JCurveRun(Run):
         if progress:
             progress(f"the tip mesh h_tip = {h:g} mm has a limit point at λ = {last:.4f} (its tip "
                      f"elements lose stability); solving again from λ = 1 on h_tip = {finer:g} mm")
-        self.case.destroy()
-        self.geometry = dataclasses.replace(self.geometry, h_tip=finer)
-        self.rows = []
-        self.setup(self.load_mesh(self.geometry, self.work / f"mesh_tip{len(self.attempts)}.msh", build=True))
+        self.restart(dataclasses.replace(self.geometry, h_tip=finer),
+                     self.work / f"mesh_tip{len(self.attempts)}.msh")
 
     def failure_reason(self, err):
         if not self.attempts:

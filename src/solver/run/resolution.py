@@ -45,7 +45,9 @@ class ResolutionRules:
         """Take up what a checkpoint's `meta` saved (resume_state): the refinement, the crack
         nucleated away from the pre-crack."""
         self.refinements = list(meta.get("refinements", []))
-        self._add_paths(tuple(map(tuple, meta.get("added", []))))
+        self.added = tuple(map(tuple, meta.get("added", [])))
+        self.geometry = dataclasses.replace(self.geometry,
+                                            refine_paths=self.geometry.refine_paths + self.added)
         self.nucleated = meta.get("nucleated")
 
     def mesh_source(self, given, work):
@@ -56,12 +58,7 @@ class ResolutionRules:
         return {"added": [list(p) for p in self.added], "refinements": self.refinements,
                 "nucleated": self.nucleated}
 
-    def _add_paths(self, paths):
-        self.added = tuple(self.added) + tuple(paths)
-        self.geometry = dataclasses.replace(self.geometry,
-                                            refine_paths=self.geometry.refine_paths + tuple(paths))
-
-    def _stop_if_running(self, t, extent, passes):
+    def _stop_if_running(self, t, extent, passes, parts):
         """End the run in the passes of a step that has shown what the run waits for on the
         mesh that resolves ε (an arm grown by stop.arm_growth, or a crack nucleated away from
         the pre-crack) and then cannot finish the step there: the damage runs on into cells
@@ -76,8 +73,8 @@ class ResolutionRules:
         if self._reached is None:
             # on the resolved mesh only: one z update can break the path and the coarse cells
             # beyond at once, and damage on coarse cells is the mesh's
-            gh, gv, lead = self.growth(extent if resolved else self.pf.broken_extent(h_max=limit))
-            elsewhere = self.pf.broken_elsewhere(h_max=limit)
+            gh, gv, lead = self.growth(extent if resolved else self.pf.broken_extent(h_max=limit, parts=parts))
+            elsewhere = self.pf.broken_elsewhere(h_max=limit, parts=parts)
             if max(gh, gv) >= self.cfg["stop"]["arm_growth"]:
                 self._reached = {"what": "arm", "growth_H": gh, "growth_V": gv, "running_arm": lead}
             elif elsewhere is not None:
@@ -143,14 +140,12 @@ class ResolutionRules:
             progress(f"the crack left the mesh that resolves ε at λ = {self.rows[-1]['stretch']:.4f}; "
                      f"solving again from λ = 1 on a mesh refined where it went ({len(paths)} paths)")
         used = pf.passes_used
-        pf.destroy()
-        self._add_paths(paths)
-        self.rows, self.resumed = [], None
-        self.nucleated = self._reached = None
+        self.added += paths
+        self.resumed = self.nucleated = self._reached = None
         self.ckpt.discard_steps()
         if self.comm.rank == 0:
             self.ckpt.mesh_path.unlink(missing_ok=True)      # this run's own mesh, replaced
-        self.setup(self.load_mesh(self.geometry, self.ckpt.mesh_path, build=True))
+        self.restart(dataclasses.replace(geom, refine_paths=geom.refine_paths + paths), self.ckpt.mesh_path)
         self.pf.passes_used = used           # solver.max_total_passes bounds every mesh's passes
 
     def ok_reason(self):
