@@ -147,15 +147,22 @@ def test_poker_chip_without_precrack_nucleates_at_the_centre(tmp_path):
     assert (df[df.stretch < first.stretch].min_z > 0.9).all()
 
 
-def _natural_rubber(refine, out):
+NATURAL_RUBBER_STRETCHES = [1.07, 1.08, 1.09, 1.1, 1.105, 1.11]
+
+
+def _natural_rubber_case(refine):
     """The paper's Fig. 1(e) layer (natural rubber, D/H = 5, no pre-crack) refined along
-    `refine`, run to λ = 1.11 into `out`: (sidecar, history)."""
-    case = {"geometry": {"crack": "none", "D": 10.0, "H": 2.0, "refine": refine},
+    `refine`, run to λ = 1.11."""
+    return {"geometry": {"crack": "none", "D": 10.0, "H": 2.0, "refine": refine},
             "material": {"mu": 0.59, "nu": 0.4995},
             "fracture": {"Gc": 0.2, "sigma_ts": 2.0, "sigma_hs": 1.5, "eps": 0.02, "h_over_eps": 0.33},
-            "stretches": {"values": [1.07, 1.08, 1.09, 1.1, 1.105, 1.11]},
+            "stretches": {"values": NATURAL_RUBBER_STRETCHES},
             "output": {"fields": False, "picture": False}}
-    side = run_phasefield(case, out, progress=None)
+
+
+def _natural_rubber(refine, out):
+    """That run into `out`: (sidecar, history)."""
+    side = run_phasefield(_natural_rubber_case(refine), out, progress=None)
     return side, pd.read_csv(out / "history.csv")
 
 
@@ -182,13 +189,22 @@ def test_natural_rubber_layer_nucleates_near_the_plate_and_grows_vertically(natu
     assert last.growth_V > 0.05 and last.growth_V > 2 * last.growth_H
 
 
-def test_a_crack_nucleated_off_the_refined_mesh_is_refined_and_the_run_stays_ok(natural_rubber, tmp_path):
+MID_PLANE_ONLY = [[0.0, 0.0, 1.5, 0.0]]
+
+
+@pytest.fixture(scope="module")
+def natural_rubber_auto(tmp_path_factory):
+    """Refined only along the mid-plane, where this layer does not break."""
+    return _natural_rubber(MID_PLANE_ONLY, tmp_path_factory.mktemp("nr-auto") / "auto")
+
+
+def test_a_crack_nucleated_off_the_refined_mesh_is_refined_and_the_run_stays_ok(natural_rubber, natural_rubber_auto):
     """The same layer refined only along the mid-plane, where it does not break: its crack
     nucleates near the plate in cells of 0.28 mm (`unresolved` at λ = 1.105), and the run is
     solved again on a mesh refined where that damage went. It ends `ok` and agrees with the
     mesh refined by hand: the same nucleation point (within 2h), force within 0.5 % and the
     broken zone's height within 5 % at every λ (measured: 0.13 % and 2.7 %)."""
-    side, df = _natural_rubber([[0.0, 0.0, 1.5, 0.0]], tmp_path / "auto")
+    side, df = natural_rubber_auto
     assert side["status"] == "ok", side["reason"]
     meshes = side["refinement"]["meshes"]
     assert len(meshes) == 1 and meshes[0]["last_stretch"] == pytest.approx(1.105)
@@ -202,6 +218,56 @@ def test_a_crack_nucleated_off_the_refined_mesh_is_refined_and_the_run_stays_ok(
     assert df.force.values == pytest.approx(hand.force.values, rel=5e-3)
     grown = hand.growth_V > 0
     assert df.growth_V[grown].values == pytest.approx(hand.growth_V[grown].values, rel=0.05)
+
+
+def test_a_run_killed_after_its_refinement_resumes_on_the_refined_mesh(natural_rubber_auto, tmp_path):
+    """SIGKILL once the checkpoint holds a step of the refined mesh, start again: the run
+    resumes there (same mesh, same added paths, the first mesh given up on still recorded) and
+    ends with the history of the uninterrupted run (force to 1e-4, the staggered tolerance)."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    import yaml
+
+    cfg = tmp_path / "case.yaml"
+    cfg.write_text(yaml.safe_dump(_natural_rubber_case(MID_PLANE_ONLY)))
+    cmd = [sys.executable, "-m", "solver", "phasefield", "--config", str(cfg), "--quiet",
+           "--out", str(tmp_path / "killed")]
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
+    ckpt = tmp_path / ".killed.checkpoint"
+
+    def refined_step_saved():
+        for step in ckpt.glob("step-*[0-9]"):
+            try:
+                state = json.loads((step / "state.json").read_text())
+            except (OSError, ValueError):
+                continue
+            if state.get("meta", {}).get("added"):
+                return True
+        return False
+
+    proc = subprocess.Popen(cmd, env=env)
+    deadline = time.time() + 600
+    while time.time() < deadline and proc.poll() is None:
+        if refined_step_saved():
+            proc.send_signal(signal.SIGKILL)
+            break
+        time.sleep(0.05)
+    proc.wait()
+    assert proc.returncode == -signal.SIGKILL, "the run ended before it could be killed"
+    res = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stderr[-2000:]
+    side = json.loads((tmp_path / "killed" / "phasefield.json").read_text())
+    ref_side, ref = natural_rubber_auto
+    assert side["status"] == "ok" and side["resumed_from"] is not None
+    assert side["refinement"] == ref_side["refinement"]
+    assert side["mesh"]["n_cells"] == ref_side["mesh"]["n_cells"]
+    df = pd.read_csv(tmp_path / "killed" / "history.csv")
+    assert list(df.stretch) == pytest.approx(list(ref.stretch))
+    assert df.force.values == pytest.approx(ref.force.values, rel=1e-4)
 
 
 def test_axisymmetric_poker_chip_nucleates_at_the_centre_later(tmp_path):

@@ -28,7 +28,7 @@ PHASEFIELD_DEFAULTS = {
     "stop": {"arm_growth": None},
     "solver": {"tol_z": 1e-4, "max_passes": 200, "acceleration": "anderson", "max_cutbacks": 8,
                "switch": "lagged", "max_newton": 50, "time_limit": 14400.0, "max_total_passes": None,
-               "hold_broken": True, "refine_passes": 2},
+               "hold_broken": True, "refine_passes": 2, "monolithic_after": None},
     "output": {"fields": True, "picture": True},
 }
 KINEMATICS = ("plane-strain", "axisymmetric")
@@ -84,6 +84,8 @@ def resolve_phasefield(given):
         checks.check_number(cfg, f"solver.{key}", positive=True, integer=True, high=high)
     checks.check_number(cfg, "solver.time_limit", positive=True, optional=True)
     checks.check_number(cfg, "solver.max_total_passes", positive=True, integer=True, optional=True)
+    checks.check_number(cfg, "solver.monolithic_after", positive=True, integer=True, optional=True,
+                        high=100_000, why="staggered passes of a step before the coupled Newton")
     checks.check_number(cfg, "solver.refine_passes", integer=True, low=0, high=5,
                         why="solves again from λ = 1, refined where the crack left the mesh")
     for key, value in (("solver.hold_broken", sv["hold_broken"]),

@@ -119,6 +119,7 @@ class PhaseFieldSolver:
             self._switch_expr = fem.Expression(nuc.compression_switch(s), V0.element.interpolation_points())
             switch_field = self.switch
         R = model.z_residual(z, y, s, W, switch_field) * dx
+        self.R = R
         self.R_form = fem.form(R)
         self.J_form = fem.form(ufl.derivative(R, z, dz))
         self.bcs_z = [fem.dirichletbc(PETSc.ScalarType(1.0),
@@ -147,6 +148,11 @@ class PhaseFieldSolver:
         every = C.cell_dofs(self.Vz)
         self._node_h = np.zeros(len(self.coords))
         np.maximum.at(self._node_h, every, longest_edges(self.coords, every)[:, None])
+        self.monolithic_after = opts.monolithic_after
+        self.monolithic = None
+        if self.monolithic_after is not None:
+            from .monolithic import MonolithicNewton
+            self.monolithic = MonolithicNewton(self)
         self.current_load = 0.0
         self.last_iterations = 0
         self.stats = {"passes": 0, "u_newton": 0, "z_newton": 0, "z_halvings": 0}
@@ -255,12 +261,25 @@ class PhaseFieldSolver:
                 self.on_pass(t, self._attempt_extent, k, parts)
             if change < self.tol_z:
                 return k
+            if self.monolithic is not None and k % self.monolithic_after == 0:
+                if self._coupled_newton(t, k):
+                    if accel is not None:
+                        accel.reset()
+                    continue
             if accel is not None:   # extrapolate the fixed point z = G(z), kept in bounds
                 z_new = accel.update(z_old[:n], self.z.x.array[:n].copy())
                 self.z.x.array[:n] = np.clip(z_new, 0.0, self.ub.array)
                 self.z.x.scatter_forward()
         raise SolveError(f"staggered iterations did not converge in {self.max_passes} "
                          f"passes (last max|Δz| = {change:.2g})", self.current_load)
+
+    def _coupled_newton(self, t, k):
+        """Try the monolithic Newton from the current iterate (after pass k); True when it
+        converged (its state is kept: the next pass confirms it as the fixed point)."""
+        its = self.monolithic.solve()
+        log.debug("λ−1 = %.6g after pass %d: coupled Newton %s (%s)", t, k,
+                  "converged" if its is not None else "failed", self.monolithic.last)
+        return its is not None
 
     def solve(self, t):
         """One load step at t; returns the number of staggered passes. On failure u and z are
@@ -463,4 +482,6 @@ class PhaseFieldSolver:
     def destroy(self):
         for obj in (self.snes, self.A, self.b, self.z_iter, self.lb, self.ub):
             obj.destroy()
+        if self.monolithic is not None:
+            self.monolithic.destroy()
         self.elastic.destroy()

@@ -20,7 +20,9 @@ class StaggeredOptions:
     of c_e "implicit" or "lagged" (cell-wise fixed in the passes, updated between at most
     `max_switch_rounds` rounds); max_z_halvings: how often a z update that u cannot follow is
     halved; hold_broken: see `solver.fem.phasefield`; max_growth: a step whose broken zone grows by
-    more (mm) fails and is cut back (None: no limit)."""
+    more (mm) fails and is cut back (None: no limit); monolithic_after: after this many passes
+    of a step without convergence, and every as many passes after, the coupled Newton
+    (`solver.fem.monolithic`) is tried from the current iterate (None: never)."""
 
     irreversibility: str = "strict"
     tol_z: float = 1e-4
@@ -32,6 +34,7 @@ class StaggeredOptions:
     max_z_halvings: int = 6
     hold_broken: bool = True
     max_growth: float = None
+    monolithic_after: int = None
 
     def __post_init__(self):
         for key, allowed in (("irreversibility", IRREVERSIBILITY), ("acceleration", ACCELERATIONS),

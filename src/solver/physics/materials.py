@@ -149,7 +149,8 @@ class Material:
     def principal_stretches(self, F):
         """In-plane principal stretches (λ₁ ≥ λ₂) of a 2×2 F: closed-form eigenvalues of C."""
         C = F.T * F
-        tr, d = C[0, 0] + C[1, 1], ufl.sqrt((C[0, 0] - C[1, 1]) ** 2 + 4.0 * C[0, 1] ** 2)
+        # + 1e-30: the derivative stays finite where λ₁ = λ₂ (the monolithic Jacobian)
+        tr, d = C[0, 0] + C[1, 1], ufl.sqrt((C[0, 0] - C[1, 1]) ** 2 + 4.0 * C[0, 1] ** 2 + 1e-30)
         return ufl.sqrt(0.5 * (tr + d)), ufl.sqrt(ufl.max_value(0.5 * (tr - d), 0.0))
 
     def principal_stresses(self, stretches, p=None):

@@ -109,6 +109,7 @@ class PhaseFieldRun(ResolutionRules, Run):
             formulation=cfg["formulation"], origin=origin, irreversibility=fr["irreversibility"],
             tol_z=sc["tol_z"], max_passes=sc["max_passes"], acceleration=sc["acceleration"],
             switch=sc["switch"], hold_broken=sc["hold_broken"], max_iterations=sc["max_newton"],
+            monolithic_after=sc["monolithic_after"],
             axisymmetric=axisymmetric)
         if sc["time_limit"] is not None:
             import time
@@ -222,7 +223,8 @@ class PhaseFieldRun(ResolutionRules, Run):
                 "running_step": running, "nucleated_elsewhere": self.nucleated,
                 "failed_step": getattr(self, "failed_step", None), "kinematics": self.cfg["kinematics"],
                 "force_unit": self.force_unit, "nucleation": self.nuc.describe(), "h_paths": self.h,
-                "stats": {**pf.stats, **pf.elastic.stats}, "timings": pf.timings,
+                "stats": {**pf.stats, **pf.elastic.stats, **({"monolithic": dict(pf.monolithic.stats)} if pf.monolithic else {})},
+                "timings": {**pf.timings, **({"monolithic": pf.monolithic.time} if pf.monolithic else {})},
                 "irreversibility": self.cfg["fracture"]["irreversibility"],
                 "refinement": {"added_paths": [list(p) for p in self.added], "meshes": list(self.refinements)}}
 
