@@ -1,0 +1,117 @@
+"""Fig. 2(c, d) past the workflow's stop: the horizontal-only and the vertical-only initial
+crack (a = 0.1 mm, D/H = 10, ν = 0.4995, G_c = 0.1 N/mm, σ_ts = 1, σ_hs = 2 MPa, ε = 0.02 mm,
+h = ε/3, bulk term degraded in tension only) loaded to λ = 1.1 in 40 steps with no arm-growth
+stop, up to 4 000 staggered passes per step. The horizontal crack's mesh is refined along the
+whole mid-plane, along which it runs; the vertical crack's along its growth paths, and the run
+refines where its crack goes (on the mesh refined along the whole mid-plane its u solve fails
+at λ = 1.0426). Each run is `solver phasefield` on the case below; they take hours on this
+machine because a crack that runs at fixed λ is followed about one element per three passes.
+
+Writes benchmarks/results/fig2_to_failure.csv (both histories: stretch, force, dissipated and
+elastic energy, arm growths, passes, with the run's status and reason in every row) and
+fig2_to_failure.png (force and dissipated energy against λ).
+
+    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/fig2_to_failure.py --out DIR   # runs both, in parallel
+    .venv/bin/python benchmarks/fig2_to_failure.py --out DIR --collect                  # only tabulate DIR
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+CRACKS = ("horizontal", "vertical")
+
+
+REFINE = {"horizontal": [[0.0, 0.0, 5.0, 0.0]], "vertical": None}
+
+
+def case(crack):
+    return {"geometry": {"D": 10.0, "H": 1.0, "crack": crack, "a": 0.1, "refine": REFINE[crack]},
+            "material": {"law": "neo-hookean", "mu": 1.0, "nu": 0.4995},
+            "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "eps": 0.02, "h_over_eps": 0.33,
+                         "volumetric": "tension"},
+            "stretches": {"stop": 1.1, "num": 40},
+            "solver": {"time_limit": None, "max_passes": 4000, "max_total_passes": 40000},
+            "output": {"fields": False, "picture": True}}
+
+
+def run(out):
+    out.mkdir(parents=True, exist_ok=True)
+    procs = []
+    for crack in CRACKS:
+        cfg = out / f"{crack}.yaml"
+        cfg.write_text(yaml.safe_dump(case(crack)))
+        env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
+        with open(out / f"{crack}.log", "w") as log:
+            procs.append(subprocess.Popen([sys.executable, "-m", "solver", "phasefield", "--config", str(cfg),
+                                           "--out", str(out / f"out-{crack}")], stdout=log, stderr=log, env=env))
+    for p in procs:
+        p.wait()
+
+
+def collect(out):
+    """The histories of both runs (the checkpoint's rows while a run is still going)."""
+    frames = []
+    for crack in CRACKS:
+        done = out / f"out-{crack}"
+        if (done / "history.csv").exists():
+            hist = pd.read_csv(done / "history.csv")
+            side = json.loads((done / "phasefield.json").read_text())
+            status, reason = side["status"], side["reason"]
+        else:
+            steps = sorted((out / f".out-{crack}.checkpoint").glob("step-*[0-9]"))
+            state = json.loads((steps[-1] / "state.json").read_text())
+            hist = pd.DataFrame(state["rows"])
+            status, reason = "running", f"still running after λ = {hist.stretch.iloc[-1]:.4f}"
+        frames.append(hist.assign(crack=crack, status=status, reason=reason))
+    return pd.concat(frames, ignore_index=True)
+
+
+def plot(df, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    for crack, g in df.groupby("crack"):
+        a.plot(g.stretch, g.force, "-o", ms=3, label=f"{crack}-only ({g.status.iloc[0]})")
+        b.plot(g.stretch, g.dissipated_energy, "-o", ms=3, label=f"{crack}-only")
+        i = g.force.idxmax()
+        a.annotate(f"{g.force[i]:.2f} N/mm", (g.stretch[i], g.force[i]), textcoords="offset points",
+                   xytext=(0, 6), ha="center", fontsize=8)
+    a.set(xlabel="stretch λ", ylabel="force (N/mm)", title="force (whole layer, per unit depth)")
+    b.set(xlabel="stretch λ", ylabel="dissipated energy (N)", title="phase-field dissipation")
+    for ax in (a, b):
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.savefig(path, dpi=130)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, required=True, help="folder for the two runs")
+    ap.add_argument("--collect", action="store_true", help="only tabulate and draw the runs in --out")
+    args = ap.parse_args()
+    if not args.collect:
+        run(args.out)
+    df = collect(args.out)
+    keep = ["crack", "stretch", "force", "elastic_energy", "dissipated_energy", "growth_H", "growth_V",
+            "passes", "status", "reason"]
+    res = ROOT / "benchmarks" / "results"
+    df[keep].to_csv(res / "fig2_to_failure.csv", index=False)
+    plot(df, res / "fig2_to_failure.png")
+    for crack, g in df.groupby("crack"):
+        i = g.force.idxmax()
+        print(f"{crack}: peak {g.force[i]:.3f} N/mm at λ = {g.stretch[i]:.4f}; last λ = {g.stretch.iloc[-1]:.4f}, "
+              f"force {g.force.iloc[-1]:.3f}, dissipated {g.dissipated_energy.iloc[-1]:.4f} N; {g.status.iloc[0]}")
+
+
+if __name__ == "__main__":
+    main()
