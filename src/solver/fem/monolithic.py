@@ -14,6 +14,10 @@ energy). It solves the same equations as the staggered passes, so a converged mo
 is their fixed point; the caller confirms it with one more staggered pass. The z-equation's
 undegraded pressure uses z itself (the staggered solver holds the z of the last u solve, z_u,
 there; at the fixed point they are equal).
+
+Measured (docs/phasefield.md, "Model and solution"): in steps where the broken zone grows
+stably it converges to the staggered fixed point but costs more than the passes it saves;
+where a crack runs at fixed load it stalls, the run-out state lying outside Newton's basin.
 """
 
 import time
