@@ -69,7 +69,7 @@ def collect(out):
             steps = sorted((out / f".out-{crack}.checkpoint").glob("step-*[0-9]"))
             state = json.loads((steps[-1] / "state.json").read_text())
             hist = pd.DataFrame(state["rows"])
-            status, reason = "running", f"still running after λ = {hist.stretch.iloc[-1]:.4f}"
+            status, reason = "unfinished", f"running or stopped after λ = {hist.stretch.iloc[-1]:.4f}"
         frames.append(hist.assign(crack=crack, status=status, reason=reason))
     return pd.concat(frames, ignore_index=True)
 
