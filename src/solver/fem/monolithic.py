@@ -111,8 +111,6 @@ class MonolithicNewton:
         self._pack()
         self.ub.array[self.nw:] = pf.ub.array[: self.nz]
         self.x.array[self.nw:] = np.clip(self.x.array[self.nw:], 0.0, self.ub.array[self.nw:])
-        self._residual(self.snes, self.x, self.b)
-        f0 = self.b.norm()
         self.snes.setTolerances(rtol=self.rtol, atol=1e-10 * max(el._r0 or 1.0, 1.0), stol=0.0,
                                 max_it=self.max_iterations)
         self.snes.setVariableBounds(self.lb, self.ub)
@@ -120,8 +118,9 @@ class MonolithicNewton:
             self.snes.solve(None, self.x)
         reason, its = self.snes.getConvergedReason(), self.snes.getIterationNumber()
         self._unpack(self.x)
-        self._residual(self.snes, self.x, self.b)
-        ok = (reason > 0 and np.isfinite(f0) and self._min_J > 0
+        # admissible where it ended (the line search's last trial need not be the iterate)
+        self._min_J = el.min_jacobian() if el.material.positive_J else np.inf
+        ok = (reason > 0 and self._min_J > 0
               and np.all(np.isfinite(self.x.array_r)))
         if ok:
             self.stats["converged"] += 1
