@@ -118,7 +118,7 @@ class PhaseFieldRun(ResolutionRules, Run):
             formulation=cfg["formulation"], origin=origin, irreversibility=fr["irreversibility"],
             tol_z=sc["tol_z"], max_passes=sc["max_passes"], acceleration=sc["acceleration"],
             switch=sc["switch"], hold_broken=sc["hold_broken"], max_iterations=sc["max_newton"],
-            monolithic_after=sc["monolithic_after"],
+            monolithic_after=sc["monolithic_after"], linesearch=sc["linesearch"],
             axisymmetric=axisymmetric)
         if sc["time_limit"] is not None:
             import time
