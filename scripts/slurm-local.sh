@@ -93,7 +93,7 @@ start() {
     mkdir -p "$DIR"
     touch "$DIR/$MARKER"
     DIR=$(cd "$DIR" && pwd)
-    mkdir -p "$DIR"/{etc,munge,log,run,db,ctld,spool}
+    mkdir -p "$DIR"/{etc,munge,log,run,db,ctld,spool,tmp}
     chmod 700 "$DIR/munge"
     local host cores node mem
     host=$(hostname -s)
@@ -242,6 +242,10 @@ EOF
         mkdir -p "$DIR/cgroup"
         printf 'CgroupPlugin=cgroup/v1\nCgroupMountpoint=%s\n' "$DIR/cgroup" > "$DIR/etc/cgroup.conf"
     fi
+    # PMIx puts each step's client directory (spmix_appdir_<uid>_<job>.<step>) under /tmp by
+    # default; job ids restart at 1 with every new cluster, so a directory a killed run left there
+    # makes the same step of a later cluster fail to launch. Keep them in DIR.
+    echo "PMIxCliTmpDirBase=$DIR/tmp" > "$DIR/etc/mpi.conf"
     cat > "$DIR/env" <<EOF
 # source this file to use the local cluster (scripts/slurm-local.sh)
 export SLURM_CONF=$DIR/etc/slurm.conf
