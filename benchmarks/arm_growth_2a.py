@@ -16,6 +16,7 @@ arm_growth_2a_history.csv (the histories, for the force difference between the v
 rows of runs not named in --only are kept.
 
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/arm_growth_2a.py [--only NAME ...]
+        [--time-limit S]   (S instead of 600 s, to see where a run ends beyond the target)
 """
 
 import argparse
@@ -46,13 +47,13 @@ RUNS = {  # name: (study of config.yaml, its case, changes)
 }
 
 
-def case(study, which, changes):
+def case(study, which, changes, time_limit=600):
     """The case of `study` in config.yaml (quick fidelity) matching `which`, run to 2a within
-    600 s, with `changes` (dotted keys)."""
+    `time_limit` s, with `changes` (dotted keys)."""
     config = yaml.safe_load((ROOT / "config.yaml").read_text())
     cases = S.expand(config["phasefield"][study], config["fidelities"]["quick"], study, "phasefield")
     (c,) = [c for c in cases if all(S.get_dotted(c, k) == v for k, v in which.items())]
-    for k, v in {"stop.arm_growth": 2 * A, "solver.time_limit": 600, "output.fields": False,
+    for k, v in {"stop.arm_growth": 2 * A, "solver.time_limit": time_limit, "output.fields": False,
                  "output.picture": False, **changes}.items():
         S.set_dotted(c, k, v)
     return c
@@ -71,12 +72,15 @@ def first_reaching(hist, growth):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--only", nargs="*", choices=list(RUNS), default=list(RUNS))
-    names = ap.parse_args().only
+    ap.add_argument("--time-limit", type=float, default=600,
+                    help="wall-time limit of each run, s (default 600, the target)")
+    args = ap.parse_args()
+    names = args.only
     tmp = Path(tempfile.mkdtemp())
     rows, hists = [], []
     for name in names:
         out = tmp / name.replace("/", "_")
-        run_phasefield(case(*RUNS[name]), out, progress=lambda s, n=name: print(n, s, flush=True))
+        run_phasefield(case(*RUNS[name], time_limit=args.time_limit), out, progress=lambda s, n=name: print(n, s, flush=True))
         side = json.loads((out / "phasefield.json").read_text())
         hist = pd.read_csv(out / "history.csv")
         hists.append(hist.assign(run=name))
@@ -84,6 +88,7 @@ def main():
         lam_2a, t_2a = first_reaching(hist, 2 * A)
         lead = hist[["growth_H", "growth_V"]].max(axis=1)
         row = {"run": name, "status": side["status"], "stopped": side["reason"],
+               "time_limit": args.time_limit,
                "wall_time": side["wall_time"], "cells": side["mesh"]["n_cells"],
                "h_path": side["h_paths"], "leading_arm": hist.leading_arm.iloc[-1],
                "max_growth": float(lead.max()), "last_stretch": side["last_stretch"],
@@ -100,6 +105,8 @@ def main():
         path = res / name
         old = pd.read_csv(path) if path.exists() else None
         table = new if old is None else pd.concat([old[~old.run.isin(names)], new])
+        if "time_limit" in table:  # rows from before the option ran with the 600 s target
+            table["time_limit"] = table["time_limit"].fillna(600)
         table.to_csv(path, index=False)
     print(pd.read_csv(res / "arm_growth_2a.csv")[["run", "status", "wall_time", "max_growth",
                                                   "stretch_2a", "time_2a"]].to_string(index=False))
