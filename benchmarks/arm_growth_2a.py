@@ -80,7 +80,8 @@ def main():
     rows, hists = [], []
     for name in names:
         out = tmp / name.replace("/", "_")
-        run_phasefield(case(*RUNS[name], time_limit=args.time_limit), out, progress=lambda s, n=name: print(n, s, flush=True))
+        run_phasefield(case(*RUNS[name], time_limit=args.time_limit), out,
+                       progress=lambda s, n=name: print(n, s, flush=True))
         side = json.loads((out / "phasefield.json").read_text())
         hist = pd.read_csv(out / "history.csv")
         hists.append(hist.assign(run=name))

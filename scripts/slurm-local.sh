@@ -10,7 +10,8 @@
 #   bash scripts/slurm-local.sh install        # only the packages (exit 3 if they cannot be)
 #
 # DIR (default: $SLURM_LOCAL_DIR, else /tmp/slurm-local-$USER) holds every piece of state: the
-# configuration, the munge key and socket, the database, spool, logs and PID files. `start`
+# configuration, the munge key and socket, the database, spool, logs, PID files and PMIx's
+# per-step scratch folders. `start`
 # creates it and refuses one that exists (a running cluster, or a folder it did not create);
 # `stop` removes it only if it carries this script's marker (KEEP=1 keeps it, e.g. for the logs).
 # Nothing outside DIR is written or started; the system's own munge/slurm services are left
