@@ -32,6 +32,7 @@ from solver.run.phasefield import run_phasefield
 
 ROOT = Path(__file__).resolve().parents[1]
 A = 0.1
+TARGET = 600.0   # s: the wall-time target, each run's default limit
 RUNS = {  # name: (study of config.yaml, its case, changes)
     "nu0.25": ("fig3", {"material.nu": 0.25}, {}),
     "nu0.4995": ("fig3", {"material.nu": 0.4995}, {}),
@@ -47,7 +48,7 @@ RUNS = {  # name: (study of config.yaml, its case, changes)
 }
 
 
-def case(study, which, changes, time_limit=600):
+def case(study, which, changes, time_limit=TARGET):
     """The case of `study` in config.yaml (quick fidelity) matching `which`, run to 2a within
     `time_limit` s, with `changes` (dotted keys)."""
     config = yaml.safe_load((ROOT / "config.yaml").read_text())
@@ -72,7 +73,7 @@ def first_reaching(hist, growth):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--only", nargs="*", choices=list(RUNS), default=list(RUNS))
-    ap.add_argument("--time-limit", type=float, default=600,
+    ap.add_argument("--time-limit", type=float, default=TARGET,
                     help="wall-time limit of each run, s (default 600, the target)")
     args = ap.parse_args()
     names = args.only
@@ -107,7 +108,7 @@ def main():
         old = pd.read_csv(path) if path.exists() else None
         table = new if old is None else pd.concat([old[~old.run.isin(names)], new])
         if "time_limit" in table:  # rows from before the option ran with the 600 s target
-            table["time_limit"] = table["time_limit"].fillna(600)
+            table["time_limit"] = table["time_limit"].fillna(TARGET)
         table.to_csv(path, index=False)
     print(pd.read_csv(res / "arm_growth_2a.csv")[["run", "status", "wall_time", "max_growth",
                                                   "stretch_2a", "time_2a"]].to_string(index=False))
