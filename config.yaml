@@ -150,17 +150,24 @@ phasefield:
       - {fracture.Gc: 0.1, stretches.stop: 1.25}
       - {fracture.Gc: 1.0, stretches.stop: 1.5}
   # Fig. 1(c): poker chip without pre-crack as an axisymmetric disc, D/H = 10, the material of
-  # the cross-crack runs. (The Kamarei et al. silicone disc, 25 mm × 0.625 mm, reaches
+  # the cross-crack runs. Broken material keeps η = 3e-3 of its shear stiffness and the matched
+  # bulk one (η_κ = ημ/κ): with the default η_κ = η = 0.01 it keeps a bulk modulus of about 10μ,
+  # and the disc damages as a diffuse zone instead of breaking. The centre is resolved over
+  # r ≤ 0.6 mm and the whole thickness (lines 0.1 mm apart, whose h plateaus overlap), because
+  # where through the thickness the crack forms is not known beforehand; the run stops once the
+  # crack is 0.3 mm across. (The Kamarei et al. silicone disc, 25 mm × 0.625 mm, reaches
   # nucleation at λ ≈ 1.028 and its staggered passes then do not finish the step within
   # 600 s: docs/findings.md.)
   fig1c:
     base:
       kinematics: axisymmetric
-      geometry: {crack: none, D: 10.0, H: 1.0, refine: [[0.0, 0.0, 2.0, 0.0]]}
+      geometry: {crack: none, D: 10.0, H: 1.0,
+                 refine: [[0.0, 0.0, 2.0, 0.0], [0.0, 0.0, 0.0, 0.45], [0.0, 0.1, 0.6, 0.1],
+                          [0.0, 0.2, 0.6, 0.2], [0.0, 0.3, 0.6, 0.3], [0.0, 0.4, 0.6, 0.4]]}
       material: {law: neo-hookean, mu: 1.0, nu: 0.4995}
-      fracture: {Gc: 0.1, sigma_ts: 1.0, sigma_hs: 2.0, eps: 0.02}
+      fracture: {Gc: 0.1, sigma_ts: 1.0, sigma_hs: 2.0, eps: 0.02, eta: 3.0e-3, eta_kappa: matched}
       stretches: {stop: 1.05}
-      stop: {arm_growth: 1.0}
+      stop: {arm_growth: 0.3}
       solver: {time_limit: null, max_total_passes: 5000, max_passes: 600}
   # Fig. 1(e): natural rubber, D/H = 5, no pre-crack, plane strain. σ_hs = 1.5 MPa is Gent's
   # cavitation pressure 5μ/2 (Gent & Lindley 1959); σ_ts = 2 MPa is assumed (Drucker–Prager

@@ -338,3 +338,34 @@ def test_broken_band_carries_what_a_cut_with_the_same_profile_carries(tmp_path):
     assert 0.8 * force["geometric"] < force["band"] < force["geometric"]
     run("stiff", "band", eta=1e-2, eta_kappa=1e-2)
     assert force["stiff"] > 1.5 * force["profiled"]
+
+
+def test_a_disc_whose_broken_material_carries_almost_nothing_breaks_by_a_penny_crack(tmp_path):
+    """Fig. 1(c): the poker-chip disc (D/H = 10, ν = 0.4995, axisymmetric) with broken material
+    that keeps η = 3e-3 of its shear stiffness and the matched bulk one (η_κ = ημ/κ) breaks in
+    one unstable step into a penny-shaped crack: a broken zone (z < 0.05) on the axis, thin
+    against its radius and parallel to the plates, while the force drops. Coarse: ε = 0.05 mm,
+    h = ε/3 over the centre (measured: radius 0.76 mm, 0.033 mm thick, at λ = 1.0325; the force
+    falls from 83.8 to 59.6 N). The default η_κ = η = 0.01 leaves a diffuse zone instead
+    (docs/findings.md)."""
+    refine = [[0.0, 0.0, 2.0, 0.0], [0.0, 0.0, 0.0, 0.45], [0.0, 0.15, 1.0, 0.15], [0.0, 0.3, 1.0, 0.3]]
+    case = {"geometry": {"crack": "none", "D": 10.0, "H": 1.0, "refine": refine},
+            "material": {"nu": 0.4995}, "kinematics": "axisymmetric",
+            "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "eps": 0.05, "h_over_eps": 0.333,
+                         "eta": 3e-3, "eta_kappa": "matched"},
+            "stretches": {"values": [1.01, 1.02, 1.025, 1.0275, 1.03, 1.0325, 1.035]},
+            "stop": {"arm_growth": 0.3}, "solver": {"time_limit": None},
+            "output": {"fields": False, "picture": False}}
+    side = run_phasefield(case, tmp_path / "disc", progress=None)
+    assert side["status"] == "ok", side["reason"]
+    df = pd.read_csv(tmp_path / "disc" / "history.csv")
+    broke = df[df.min_z < 0.05]
+    assert len(broke) == 1                       # ends in the step that breaks it (stop at 0.3 mm)
+    before, after = df.iloc[-2], df.iloc[-1]
+    assert before.min_z > 0.05 and after.min_z == pytest.approx(0.0, abs=1e-9)
+    assert after.extent_x > 0.3                  # radius, mm
+    assert after.extent_y < 0.15 * after.extent_x  # thin: a penny, not a rounded cavity
+    assert after.force < 0.9 * before.force
+    snap = np.load(tmp_path / "disc" / "snapshot.npz")
+    X, z = snap["X"], snap["z"]
+    assert X[z < 0.05, 0].min() < 1e-9           # the broken zone reaches the axis: centred
