@@ -346,8 +346,8 @@ def test_a_disc_whose_broken_material_carries_almost_nothing_breaks_by_a_penny_c
     one unstable step into a penny-shaped crack: a broken zone (z < 0.05) on the axis, thin
     against its radius and parallel to the plates, while the force drops. Coarse: ε = 0.05 mm,
     h = ε/3 over the centre (measured: radius 0.76 mm, 0.033 mm thick, at λ = 1.0325; the force
-    falls from 83.8 to 59.6 N). The default η_κ = η = 0.01 leaves a diffuse zone instead
-    (docs/findings.md)."""
+    falls from 83.8 to 59.6 N). At ε = 0.02 mm the default η_κ = η = 0.01 leaves a diffuse zone
+    instead (docs/findings.md); at this ε that contrast is not measured."""
     refine = [[0.0, 0.0, 2.0, 0.0], [0.0, 0.0, 0.0, 0.45], [0.0, 0.15, 1.0, 0.15], [0.0, 0.3, 1.0, 0.3]]
     case = {"geometry": {"crack": "none", "D": 10.0, "H": 1.0, "refine": refine},
             "material": {"nu": 0.4995}, "kinematics": "axisymmetric",
