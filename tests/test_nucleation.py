@@ -1,5 +1,7 @@
 """The Drucker–Prager driving force (docs/theory.md, "Strength-based nucleation"): exact points, signs, strength input."""
 
+import math
+
 import numpy as np
 import pytest
 from scipy.optimize import brentq
@@ -38,6 +40,36 @@ def test_uniaxial_state_is_uniaxial():
     s = nominal_stresses(mat, (l1, l2, l3))
     assert s[1] == pytest.approx(0.0, abs=1e-12) and s[2] == pytest.approx(0.0, abs=1e-12)
     assert l1 > 1.0 > l2
+
+
+@pytest.mark.parametrize("mat", MATS, ids=["nh-0.4995", "nh-0.49", "pl-a4"])
+def test_stresses_of_the_extended_energy_are_its_derivatives_and_stay_finite_when_flattened(mat):
+    """With ln J extended below J₀ (the phase field's energy), s_i = ∂W/∂λ_i (central
+    differences, 1e-6 relative) at a regular state and at states flattened past J₀ (λ₂ = 1e-3
+    and 0, a broken point that u has flattened): there the stresses stay finite, where −μ/J
+    made them infinite. Above J₀ they are the plain law's to round-off."""
+    floor = 1e-2
+
+    def energy(st):   # W with the extension of log_extended, written out here
+        l1, l2, l3 = st
+        J = l1 * l2 * l3
+        ln = math.log(J) if J > floor else math.log(floor) + (J - floor) / floor - (J - floor) ** 2 / (2 * floor ** 2)
+        return float(mat.psi_iso(l1 ** 2 + l2 ** 2 + l3 ** 2)) - mat.mu * ln + 0.5 * mat.kappa * (J - 1.0) ** 2
+
+    for state in ((1.2, 0.9, 1.0), (1.3, 1e-3, 1.0), (1.3, 0.0, 1.05)):
+        s = nominal_stresses(mat, state, ln_floor=floor)
+        assert all(math.isfinite(si) for si in s)
+        for i in range(3):
+            d = 1e-6 * max(state[i], 1.0)
+            up, down = list(state), list(state)
+            up[i] += d
+            down[i] -= d
+            fd = (energy(up) - energy(down)) / (2 * d)
+            assert s[i] == pytest.approx(fd, rel=1e-6, abs=1e-6 * mat.kappa)
+    regular = (1.2, 0.9, 1.0)
+    assert nominal_stresses(mat, regular, ln_floor=floor) == pytest.approx(nominal_stresses(mat, regular), rel=1e-14)
+    with pytest.raises(ZeroDivisionError):
+        nominal_stresses(mat, (1.3, 0.0, 1.05))     # the plain law at a flattened point
 
 
 def test_compression_does_not_nucleate():

@@ -107,7 +107,7 @@ class PhaseFieldSolver:
         # principal stretches: the in-plane ones and the out-of-plane 1 or λ_θ (a principal
         # direction in plane strain and in torsion-free axisymmetry alike)
         l1, l2 = material.principal_stretches(F)
-        s = nominal_stresses(material, (l1, l2, 1.0 if el.hoop is None else el.hoop), p)
+        s = nominal_stresses(material, (l1, l2, 1.0 if el.hoop is None else el.hoop), p, ln_floor)
         y, dz = ufl.TestFunction(self.Vz), ufl.TrialFunction(self.Vz)
         # The compression switch (1 − sgn I₁) of c_e is discontinuous in u; near a crack tip,
         # where W is large, flipping it inside the staggered passes can trap them in a cycle.

@@ -14,6 +14,7 @@ A new law is a subclass of `Material` with its own `psi_iso(I1)` (and `dpsi_iso`
 """
 
 import math
+import numbers
 from dataclasses import dataclass
 
 import ufl
@@ -33,6 +34,17 @@ def log_extended(J, floor=None):
     d = J - floor
     return ufl.conditional(ufl.gt(J, floor), ufl.ln(ufl.max_value(J, floor)),
                            math.log(floor) + d / floor - d ** 2 / (2.0 * floor ** 2))
+
+
+def dlog_extended(J, floor=None):
+    """d/dJ of `log_extended`: 1/J, or with a `floor` J₀ the slope of its extension below J₀
+    (floats or UFL)."""
+    if floor is None:
+        return 1.0 / J
+    if isinstance(J, numbers.Real):
+        return 1.0 / J if J > floor else 1.0 / floor - (J - floor) / floor ** 2
+    return ufl.conditional(ufl.gt(J, floor), 1.0 / ufl.max_value(J, floor),
+                           1.0 / floor - (J - floor) / floor ** 2)
 
 
 def _root_increasing(f, x0):
@@ -153,14 +165,16 @@ class Material:
         tr, d = C[0, 0] + C[1, 1], ufl.sqrt((C[0, 0] - C[1, 1]) ** 2 + 4.0 * C[0, 1] ** 2 + 1e-30)
         return ufl.sqrt(0.5 * (tr + d)), ufl.sqrt(ufl.max_value(0.5 * (tr - d), 0.0))
 
-    def principal_stresses(self, stretches, p=None):
+    def principal_stresses(self, stretches, p=None, ln_floor=None):
         """Principal nominal (Biot) stresses s_i = ∂W/∂λ_i, MPa; with the mixed pressure p,
-        κ(J − 1) is replaced by p."""
+        κ(J − 1) is replaced by p; `ln_floor`: of W with ln J extended below it
+        (`log_extended`), as the phase field's energy is. Written with ∂J/∂λ_i = ∏_{j≠i} λ_j, so
+        that a flattened broken point (λ₂ → 0) gives finite stresses, not 0/0."""
         l1, l2, l3 = stretches
         I1, J = l1 ** 2 + l2 ** 2 + l3 ** 2, l1 * l2 * l3
         w1 = self.dpsi_iso(I1)
-        wJ = -self.mu / J + (self.kappa * (J - 1.0) if p is None else p)
-        return tuple(2.0 * w1 * li + wJ * J / li for li in (l1, l2, l3))
+        wJ = -self.mu * dlog_extended(J, ln_floor) + (self.kappa * (J - 1.0) if p is None else p)
+        return (2.0 * w1 * l1 + wJ * l2 * l3, 2.0 * w1 * l2 + wJ * l1 * l3, 2.0 * w1 * l3 + wJ * l1 * l2)
 
     def principal_energy(self, stretches):
         """W at principal stretches (floats), MPa."""
@@ -248,7 +262,7 @@ class LinearElastic(Material):
         tr, d = e[0, 0] + e[1, 1], ufl.sqrt((e[0, 0] - e[1, 1]) ** 2 + 4.0 * e[0, 1] ** 2 + 1e-30)
         return 1.0 + 0.5 * (tr + d), 1.0 + 0.5 * (tr - d)
 
-    def principal_stresses(self, stretches, p=None):
+    def principal_stresses(self, stretches, p=None, ln_floor=None):
         e = tuple(li - 1.0 for li in stretches)
         vol = self.kappa * (e[0] + e[1] + e[2]) if p is None else p
         return tuple(2.0 * self.mu * ei + vol for ei in e)

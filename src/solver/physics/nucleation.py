@@ -56,10 +56,10 @@ class Strength:
 
 
 # ------------------------------------------------------------------ principal stretches, stresses
-def nominal_stresses(material, stretches, p=None):
+def nominal_stresses(material, stretches, p=None, ln_floor=None):
     """Principal nominal stresses s_i = ∂W/∂λ_i (MPa) of `material`; floats or UFL. With the
-    mixed pressure p, κ(J − 1) is replaced by p."""
-    return material.principal_stresses(stretches, p)
+    mixed pressure p, κ(J − 1) is replaced by p; `ln_floor`: see `Material.principal_stresses`."""
+    return material.principal_stresses(stretches, p, ln_floor)
 
 
 def invariants(s):
