@@ -20,7 +20,8 @@ measured:
   # paper: J-curves and the other phase-field runs from the paper-fidelity workflow of
   # 2026-12-20 (longest J-curve 129 s, Fig. 1(e) 1 204 s); the Fig. 1(c) disc that breaks was
   # still in its breaking step after 100 min (83 min of CPU, 2026-12-21, beside other runs):
-  # 6 000 s is a lower bound, not a measurement. RSS: the quick numbers (not measured).
+  # 6 000 s is a lower bound, not a measurement. Meshes, figures and every RSS: the quick
+  # numbers (not measured at this fidelity).
   paper:
     mesh: {max_rss_mb: 134, seconds: 3.1}
     jcurve: {max_rss_mb: 222, seconds: 129}

@@ -174,7 +174,8 @@ class Material:
         I1, J = l1 ** 2 + l2 ** 2 + l3 ** 2, l1 * l2 * l3
         w1 = self.dpsi_iso(I1)
         wJ = -self.mu * dlog_extended(J, ln_floor) + (self.kappa * (J - 1.0) if p is None else p)
-        return (2.0 * w1 * l1 + wJ * l2 * l3, 2.0 * w1 * l2 + wJ * l1 * l3, 2.0 * w1 * l3 + wJ * l1 * l2)
+        dJ = (l2 * l3, l1 * l3, l1 * l2)     # ∂J/∂λ_i
+        return tuple(2.0 * w1 * li + wJ * dJi for li, dJi in zip((l1, l2, l3), dJ))
 
     def principal_energy(self, stretches):
         """W at principal stretches (floats), MPa."""
