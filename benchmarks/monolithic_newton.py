@@ -6,7 +6,8 @@ D/H = 10, G_c = 0.1 N/mm, ε = 0.02 mm, h = ε/3), each to an arm growth of a = 
 * ν = 0.25: the horizontal arm runs unstably at λ = 1.33 (the step that the staggered passes
   follow about one element per three passes).
 
-The coupled Newton is tried after every `after` passes of a step that has not converged. Writes
+The coupled Newton is tried after `after` passes of a step that has not converged (and as
+many after each success, twice as many after each failure). Writes
 benchmarks/results/monolithic_newton.csv: per run the status, wall time, staggered passes, u
 and z Newton iterations, coupled Newton attempts / converged / iterations / time, and the force
 and broken extents of the last tabled step (the check that both reach the same states).

@@ -3,6 +3,7 @@ passes (l2 line search in the u Newton): the coupled Newton on (u, p, z), and th
 with the cp line search. Checked on the Fig. 3(a) layer at ν = 0.4995 (quick mesh, h = ε/3)
 through the stretches where the vertical arm starts to grow."""
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -38,12 +39,15 @@ def same_states(history, staggered):
 
 
 def test_the_coupled_newton_reaches_the_staggered_fixed_point(staggered, tmp_path):
-    """After 5 passes of each step the coupled Newton takes over."""
+    """After 5 passes of each step the coupled Newton takes over. With full Newton steps it
+    converges in a few iterations (measured 17 for 3 solves; a backtracking search on |F| took
+    35 for the same 3)."""
     alone, history = staggered
     coupled = run_phasefield(case(monolithic_after=5), tmp_path, progress=None)
     assert coupled["status"] == "ok"
     mono = coupled["stats"]["monolithic"]
     assert mono["converged"] >= 3, mono
+    assert mono["iterations"] <= 8 * mono["converged"], mono
     assert "monolithic" not in alone["stats"]
     same_states(pd.read_csv(tmp_path / "history.csv"), history)
 
@@ -56,3 +60,31 @@ def test_the_cp_line_search_reaches_the_same_states(staggered, tmp_path):
     assert cp["status"] == "ok"
     assert (cp["parameters"]["solver"]["linesearch"], alone["parameters"]["solver"]["linesearch"]) == ("cp", "l2")
     same_states(pd.read_csv(tmp_path / "history.csv"), history)
+
+
+def test_a_coupled_attempt_restores_what_it_fails_and_hands_on_what_it_solves():
+    """A coupled Newton that fails leaves u, z and z_u (the z that u is in equilibrium with)
+    exactly as they were; one that converges leaves a state that the next u solve accepts
+    without an iteration (its u, not the u of the pass before it, is the next start)."""
+    from helpers import rectangle_domain
+    from test_phasefield import BAR_BCS, MODEL, plane_strain_onset
+    from solver.fem.phasefield import PhaseFieldSolver
+
+    lam_c = plane_strain_onset()
+    pf = PhaseFieldSolver(rectangle_domain(L=1.0, H=0.2, nx=25, ny=5), MODEL, BAR_BCS,
+                          monolithic_after=1000)
+    pf.ramp([0.5 * (lam_c - 1.0), 0.9 * (lam_c - 1.0)])
+    target = 1.04 * lam_c - 1.0
+    pf._upper_bound()
+    pf._solve_u(target)
+    pf._solve_z()          # z has moved on from the z that u is in equilibrium with
+    before = [f.x.array.copy() for f in (pf.elastic.w, pf.z, pf.z_u)]
+    assert np.abs(before[1] - before[2]).max() > 1e-3
+    pf.monolithic.max_iterations = 1
+    assert pf.monolithic.solve() is None
+    for f, b in zip((pf.elastic.w, pf.z, pf.z_u), before):
+        assert np.array_equal(f.x.array, b)
+    pf.monolithic.max_iterations = 60
+    assert pf.monolithic.solve() is not None
+    assert pf.elastic.solve(target) == 0
+    pf.destroy()

@@ -321,13 +321,19 @@ class HyperelasticSolver:
                 if not min_J > 0:
                     why += f"; its last trial state was inverted (min det F = {min_J:.3g})"
             raise SolveError(why, last_load=self.current_load)
+        self.accept(t)
+        self.timings["steps"] += 1
+        self.last_iterations = its
+        return its
+
+    def accept(self, t):
+        """Take the current state as the converged one at load t: the secant predictor of the
+        next solve starts from it (a solver that sets w itself, e.g. the coupled Newton, calls
+        this, or the next solve would start from the state before it)."""
         self.current_load = t
         if self._history and self._history[-1][0] == t:   # re-solve at the same load
             self._history = self._history[:-1]
         self._history = (self._history + [(t, self.x.array.copy())])[-2:]
-        self.timings["steps"] += 1
-        self.last_iterations = its
-        return its
 
     def save(self):
         """The converged state (to `rollback` to after a failed outer iteration)."""

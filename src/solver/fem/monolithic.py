@@ -15,9 +15,11 @@ is their fixed point; the caller confirms it with one more staggered pass. The z
 undegraded pressure uses z itself (the staggered solver holds the z of the last u solve, z_u,
 there; at the fixed point they are equal).
 
-Measured (docs/phasefield.md, "Model and solution"): in steps where the broken zone grows
-stably it converges to the staggered fixed point but costs more than the passes it saves;
-where a crack runs at fixed load it stalls, the run-out state lying outside Newton's basin.
+Newton takes full steps, shortened only where a full step would invert an element
+(`_admissible_step`): the norm of the coupled residual mixes forces with the z-equation and is
+no merit function, and a backtracking search on it crawled (docs/phasefield.md, "Model and
+solution"). Where the broken zone grows stably this converges in a few iterations; where a crack
+runs at fixed load the run-out state lies outside Newton's basin and the attempt fails.
 """
 
 import time
@@ -39,7 +41,7 @@ class MonolithicNewton:
     converged state in them; otherwise it restores them. Bounds: 0 ≤ z ≤ pf.ub (the step's
     irreversibility bound, as the z solve of the passes uses it)."""
 
-    def __init__(self, pf, max_iterations=60, rtol=1e-9, prefix="pf_mono_"):
+    def __init__(self, pf, max_iterations=15, rtol=1e-9, prefix="pf_mono_"):
         self.pf = pf
         el = pf.elastic
         self.el = el
@@ -60,10 +62,12 @@ class MonolithicNewton:
         self.ub.array[: self.nw] = PETSc.INFINITY
         self.lb.array[self.nw:] = 0.0
         self.snes = assembly.make_snes(
-            pf.comm, prefix, {"snes_type": "vinewtonrsls", "snes_linesearch_type": "bt",
+            pf.comm, prefix, {"snes_type": "vinewtonrsls", "snes_linesearch_type": "basic",
                               "ksp_type": "preonly", "pc_type": "lu",
                               "pc_factor_mat_solver_type": "mumps"},
             self._residual, self.b, self._jacobian, self.A)
+        self.snes.setLineSearchPreCheck(self._admissible_step)
+        self._trial = self.b.duplicate()
         self.rtol, self.max_iterations = rtol, max_iterations
         self.stats = {"attempts": 0, "converged": 0, "iterations": 0}
         self.time = 0.0
@@ -100,13 +104,39 @@ class MonolithicNewton:
         fpetsc.assemble_matrix_block(A, self.a, bcs=self.bcs)
         A.assemble()
 
+    def _admissible_step(self, x, y):
+        """Line-search pre-check: the full Newton step (x − y, z projected into its bounds),
+        or the longest of its halvings (down to 2⁻¹⁰) whose state is admissible (det F > 0 where
+        the material is intact). Full steps are taken because the residual norm is no merit
+        function here: it mixes forces with the z-equation, and a search on it (bt) took steps of
+        0.04–0.2 for dozens of iterations where full steps converge in 3–8 (docs/phasefield.md).
+        Returns whether y was shortened."""
+        if not self.el.material.positive_J:
+            return False
+        t, xa, ya = self._trial.array, x.array_r, y.array_r
+        ub = self.ub.array_r[self.nw:]
+        alpha = 1.0
+        for _ in range(11):
+            t[:] = xa - alpha * ya
+            t[self.nw:] = np.clip(t[self.nw:], 0.0, ub)
+            self._unpack(self._trial)
+            if self.el.min_jacobian() > 0.0:
+                break
+            alpha *= 0.5
+        else:
+            return False       # no admissible halving: the residual there fails the step
+        if alpha < 1.0:
+            y.scale(alpha)
+            return True
+        return False
+
     # ---------------------------------------------------------------- solving
     def solve(self):
         """Newton from pf's current state at the elastic solver's current load; returns the
         iterations when it converged to an admissible state, else None (state restored)."""
         pf, el = self.pf, self.el
         t0 = time.perf_counter()
-        saved_w, saved_z = el.w.x.array.copy(), pf.z.x.array.copy()
+        saved_w, saved_z, saved_zu = el.w.x.array.copy(), pf.z.x.array.copy(), pf.z_u.x.array.copy()
         self.stats["attempts"] += 1
         self._pack()
         self.ub.array[self.nw:] = pf.ub.array[: self.nz]
@@ -123,6 +153,7 @@ class MonolithicNewton:
         ok = (reason > 0 and self._min_J > 0
               and np.all(np.isfinite(self.x.array_r)))
         if ok:
+            el.accept(el.current_load)   # the next u solve starts from this u, not the pass's
             self.stats["converged"] += 1
             self.stats["iterations"] += its
         else:
@@ -130,12 +161,12 @@ class MonolithicNewton:
             el.w.x.scatter_forward()
             pf.z.x.array[:] = saved_z
             pf.z.x.scatter_forward()
-            pf.z_u.x.array[:] = saved_z
+            pf.z_u.x.array[:] = saved_zu    # the z the saved u is in equilibrium with
         self.time += time.perf_counter() - t0
         self.last = {"reason": int(reason), "iterations": int(its), "min_J": float(self._min_J)}
         return its if ok else None
 
     def destroy(self):
-        for obj in (self.snes, self.A, self.b, self.x, self.lb, self.ub):
+        for obj in (self.snes, self.A, self.b, self.x, self.lb, self.ub, self._trial):
             obj.destroy()
 

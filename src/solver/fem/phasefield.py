@@ -235,6 +235,11 @@ class PhaseFieldSolver:
         """Staggered passes at load t until max|Δz| < tol_z; returns their number."""
         accel = Anderson(self.anderson_depth, self.comm) if self.acceleration == "anderson" else None
         n = self.n_owned
+        # the coupled Newton after `monolithic_after` passes, and as many after each success;
+        # a failure doubles the wait (the iterate is far from its basin, as in a crack that
+        # runs at fixed load, where every attempt fails and costs as much as passes)
+        interval = self.monolithic_after
+        next_try = interval
         for k in range(1, self.max_passes + 1):
             if self.deadline is not None and time.perf_counter() > self.deadline:
                 raise TimeLimit(f"wall-time limit reached in pass {k} of the step to λ−1 = {t:.5g}",
@@ -261,11 +266,15 @@ class PhaseFieldSolver:
                 self.on_pass(t, self._attempt_extent, k, parts)
             if change < self.tol_z:
                 return k
-            if self.monolithic is not None and k % self.monolithic_after == 0:
+            if self.monolithic is not None and k == next_try:
                 if self._coupled_newton(t, k):
+                    interval = self.monolithic_after
+                    next_try = k + interval
                     if accel is not None:
                         accel.reset()
                     continue
+                interval *= 2
+                next_try = k + interval
             if accel is not None:   # extrapolate the fixed point z = G(z), kept in bounds
                 z_new = accel.update(z_old[:n], self.z.x.array[:n].copy())
                 self.z.x.array[:n] = np.clip(z_new, 0.0, self.ub.array)

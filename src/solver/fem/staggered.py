@@ -21,8 +21,9 @@ class StaggeredOptions:
     `max_switch_rounds` rounds); max_z_halvings: how often a z update that u cannot follow is
     halved; hold_broken: see `solver.fem.phasefield`; max_growth: a step whose broken zone grows by
     more (mm) fails and is cut back (None: no limit); monolithic_after: after this many passes
-    of a step without convergence, and every as many passes after, the coupled Newton
-    (`solver.fem.monolithic`) is tried from the current iterate (None: never)."""
+    of a step without convergence, and as many passes after each success, the coupled Newton
+    (`solver.fem.monolithic`) is tried from the current iterate; after a failure the wait
+    doubles (None: never)."""
 
     irreversibility: str = "strict"
     tol_z: float = 1e-4
