@@ -105,12 +105,10 @@ class MonolithicNewton:
         A.assemble()
 
     def _admissible_step(self, x, y):
-        """Line-search pre-check: the full Newton step (x − y, z projected into its bounds),
-        or the longest of its halvings (down to 2⁻¹⁰) whose state is admissible (det F > 0 where
-        the material is intact). Full steps are taken because the residual norm is no merit
-        function here: it mixes forces with the z-equation, and a search on it (bt) took steps of
-        0.04–0.2 for dozens of iterations where full steps converge in 3–8 (docs/phasefield.md).
-        Returns whether y was shortened."""
+        """Line-search pre-check (why full steps: module docstring): the full Newton step
+        (x − y, z projected into its bounds), or the longest of its halvings (down to 2⁻¹⁰) whose
+        state is admissible (det F > 0 where the material is intact). Returns whether y was
+        shortened."""
         if not self.el.material.positive_J:
             return False
         t, xa, ya = self._trial.array, x.array_r, y.array_r
