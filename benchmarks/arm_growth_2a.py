@@ -8,7 +8,9 @@ a = 0.1 mm, D = 10 mm, H = 1 mm, neo-Hookean μ = 1 MPa, G_c = 0.1 N/mm, σ_ts =
 ν = 0.25 and 0.4995 at the quick fidelity h/ε = 1/3, and for ν = 0.4995 also at h/ε = 1/5 and
 with the bulk term degraded only in tension (`fracture.volumetric: tension`) and with the
 cp line search in the u Newton (`solver.linesearch: cp`; also at h/ε = 1/3) or with the
-coupled Newton after 5 passes of a step (`solver.monolithic_after: 5`, at h/ε = 1/5), and the
+coupled Newton after 5 passes of a step (`solver.monolithic_after: 5`, at h/ε = 1/5) or with
+the u solve of a new step started from the secant predictor (`solver.predictor: secant`, at
+h/ε = 1/5), and the
 vertical-only crack of Fig. 2(c, d) (λ to 1.1) with and without that split. Each run is one
 `solver.run.phasefield` call in this process, one after the other. Writes
 benchmarks/results/arm_growth_2a.csv (one row per run: status, wall time, λ and time at arm
@@ -46,6 +48,8 @@ RUNS = {  # name: (study of config.yaml, its case, changes)
                         {"fracture.h_over_eps": 0.2, "solver.linesearch": "cp"}),
     "nu0.4995-h/5-coupled": ("fig3", {"material.nu": 0.4995},
                              {"fracture.h_over_eps": 0.2, "solver.monolithic_after": 5}),
+    "nu0.4995-h/5-secant": ("fig3", {"material.nu": 0.4995},
+                            {"fracture.h_over_eps": 0.2, "solver.predictor": "secant"}),
     "vertical": ("fig2", {"geometry.crack": "vertical"}, {"fracture.volumetric": "all"}),
     "vertical-tension": ("fig2", {"geometry.crack": "vertical"}, {}),
 }
@@ -73,38 +77,30 @@ def first_reaching(hist, growth):
     return float(hist.stretch[i]), float(hist.wall_time.loc[:i].sum())
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--only", nargs="*", choices=list(RUNS), default=list(RUNS))
-    ap.add_argument("--time-limit", type=float, default=TARGET,
-                    help="wall-time limit of each run, s (default 600, the target)")
-    args = ap.parse_args()
-    names = args.only
-    tmp = Path(tempfile.mkdtemp())
-    rows, hists = [], []
-    for name in names:
-        out = tmp / name.replace("/", "_")
-        run_phasefield(case(*RUNS[name], time_limit=args.time_limit), out,
-                       progress=lambda s, n=name: print(n, s, flush=True))
-        side = json.loads((out / "phasefield.json").read_text())
-        hist = pd.read_csv(out / "history.csv")
-        hists.append(hist.assign(run=name))
-        lam_a, t_a = first_reaching(hist, A)
-        lam_2a, t_2a = first_reaching(hist, 2 * A)
-        lead = hist[["growth_H", "growth_V"]].max(axis=1)
-        row = {"run": name, "status": side["status"], "stopped": side["reason"],
-               "time_limit": args.time_limit,
-               "wall_time": side["wall_time"], "cells": side["mesh"]["n_cells"],
-               "h_path": side["h_paths"], "leading_arm": hist.leading_arm.iloc[-1],
-               "max_growth": float(lead.max()), "last_stretch": side["last_stretch"],
-               "stretch_1a": lam_a, "time_1a": t_a, "stretch_2a": lam_2a, "time_2a": t_2a,
-               **{k: side["stats"][k] for k in ("passes", "u_newton", "z_newton", "z_halvings")},
-               "time_u": side["timings"]["u"], "time_z": side["timings"]["z"]}
-        rows.append(row)
-        print(row, flush=True)
+def summary(name, out, time_limit):
+    """(row of arm_growth_2a.csv, history) of the run `name` written to `out`."""
+    side = json.loads((out / "phasefield.json").read_text())
+    hist = pd.read_csv(out / "history.csv")
+    lam_a, t_a = first_reaching(hist, A)
+    lam_2a, t_2a = first_reaching(hist, 2 * A)
+    lead = hist[["growth_H", "growth_V"]].max(axis=1)
+    row = {"run": name, "status": side["status"], "stopped": side["reason"],
+           "time_limit": time_limit,
+           "wall_time": side["wall_time"], "cells": side["mesh"]["n_cells"],
+           "h_path": side["h_paths"], "leading_arm": hist.leading_arm.iloc[-1],
+           "max_growth": float(lead.max()), "last_stretch": side["last_stretch"],
+           "stretch_1a": lam_a, "time_1a": t_a, "stretch_2a": lam_2a, "time_2a": t_2a,
+           **{k: side["stats"][k] for k in ("passes", "u_newton", "z_newton", "z_halvings")},
+           "time_u": side["timings"]["u"], "time_z": side["timings"]["z"]}
+    return row, hist.assign(run=name)
+
+
+def store(rows, hists):
+    """Write the rows and histories; rows of runs not redone are kept, so that subsets can be
+    run one after the other."""
+    names = [r["run"] for r in rows]
     res = ROOT / "benchmarks" / "results"
     res.mkdir(parents=True, exist_ok=True)
-    # rows of runs not redone are kept, so that subsets can be run one after the other
     for name, new in (("arm_growth_2a.csv", pd.DataFrame(rows)),
                       ("arm_growth_2a_history.csv", pd.concat(hists))):
         path = res / name
@@ -115,6 +111,25 @@ def main():
         table.to_csv(path, index=False)
     print(pd.read_csv(res / "arm_growth_2a.csv")[["run", "status", "wall_time", "max_growth",
                                                   "stretch_2a", "time_2a"]].to_string(index=False))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--only", nargs="*", choices=list(RUNS), default=list(RUNS))
+    ap.add_argument("--time-limit", type=float, default=TARGET,
+                    help="wall-time limit of each run, s (default 600, the target)")
+    args = ap.parse_args()
+    tmp = Path(tempfile.mkdtemp())
+    rows, hists = [], []
+    for name in args.only:
+        out = tmp / name.replace("/", "_")
+        run_phasefield(case(*RUNS[name], time_limit=args.time_limit), out,
+                       progress=lambda s, n=name: print(n, s, flush=True))
+        row, hist = summary(name, out, args.time_limit)
+        rows.append(row)
+        hists.append(hist)
+        print(row, flush=True)
+    store(rows, hists)
 
 
 if __name__ == "__main__":

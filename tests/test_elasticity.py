@@ -155,6 +155,29 @@ def test_secant_line_search_falls_back_to_backtracking(formulation):
     s.destroy()
 
 
+def test_both_predictors_reach_the_exact_stress():
+    """A uniaxial plane-strain ramp to λ = 1.3: starting Newton from the secant extrapolation
+    or from the last converged state changes the iterations, not the state (exact stress to
+    1e-8 at every load); the secant start saves iterations on this smooth path. An unknown
+    predictor is refused by name."""
+    mat = NeoHookean(mu=1.0, nu=0.45)
+    loads = [0.05 * k for k in range(1, 7)]
+    iterations = {}
+    for predictor in ("secant", "none"):
+        s = HyperelasticSolver(rectangle_domain(L=2.0, H=1.0, nx=4, ny=2), mat, "mixed",
+                               [Dirichlet("left", 0), Dirichlet("bottom", 1),
+                                Dirichlet("top", 1, per_load=1.0)], predictor=predictor)
+        iterations[predictor] = 0
+        for t in loads:
+            iterations[predictor] += s.solve(t)
+            assert s.reaction("top", 1) == pytest.approx(
+                2.0 * uniaxial_plane_strain_stress(mat, 1.0 + t), rel=1e-8)
+        s.destroy()
+    assert iterations["secant"] < iterations["none"], iterations
+    with pytest.raises(InputError, match="predictor"):
+        HyperelasticSolver(rectangle_domain(nx=2, ny=2), mat, "p1", predictor="tangent")
+
+
 def test_points_inverted_at_the_start_do_not_block_newton():
     """With an inversion mask (as the phase field sets it), a starting state that is already
     inverted at unmasked points (a broken point whose z rose again) is not rejected outright:

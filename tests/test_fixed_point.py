@@ -1,6 +1,7 @@
 """Other ways of solving the same equations reach the same state as the default staggered
-passes (l2 line search in the u Newton): the coupled Newton on (u, p, z), and the u Newton
-with the cp line search. Checked on the Fig. 3(a) layer at ν = 0.4995 (quick mesh, h = ε/3)
+passes (l2 line search in the u Newton, started from the last converged u): the coupled
+Newton on (u, p, z), the u Newton with the cp line search, and the u Newton started from the
+secant predictor. Checked on the Fig. 3(a) layer at ν = 0.4995 (quick mesh, h = ε/3)
 through the stretches where the vertical arm starts to grow."""
 
 import numpy as np
@@ -59,6 +60,17 @@ def test_the_cp_line_search_reaches_the_same_states(staggered, tmp_path):
     cp = run_phasefield(case(linesearch="cp"), tmp_path, progress=None)
     assert cp["status"] == "ok"
     assert (cp["parameters"]["solver"]["linesearch"], alone["parameters"]["solver"]["linesearch"]) == ("cp", "l2")
+    same_states(pd.read_csv(tmp_path / "history.csv"), history)
+
+
+def test_the_secant_predictor_reaches_the_same_states(staggered, tmp_path):
+    """`solver.predictor` changes where the u Newton starts at a new stretch, not the fixed
+    point the passes converge to; the default starts from the last converged u."""
+    alone, history = staggered
+    secant = run_phasefield(case(predictor="secant"), tmp_path, progress=None)
+    assert secant["status"] == "ok"
+    assert (secant["parameters"]["solver"]["predictor"],
+            alone["parameters"]["solver"]["predictor"]) == ("secant", "none")
     same_states(pd.read_csv(tmp_path / "history.csv"), history)
 
 

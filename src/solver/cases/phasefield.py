@@ -28,13 +28,17 @@ PHASEFIELD_DEFAULTS = {
     "stop": {"arm_growth": None, "force_drop": None},
     "solver": {"tol_z": 1e-4, "max_passes": 200, "acceleration": "anderson", "max_cutbacks": 8,
                "switch": "lagged", "max_newton": 50, "time_limit": 14400.0, "max_total_passes": None,
-               "hold_broken": True, "refine_passes": 2, "monolithic_after": None, "linesearch": "l2"},
+               "hold_broken": True, "refine_passes": 2, "monolithic_after": None, "linesearch": "l2",
+               "predictor": "none"},
     "output": {"fields": True, "picture": True},
 }
 KINEMATICS = ("plane-strain", "axisymmetric")
 # the u Newton's line search: l2 (secant on |F|²), cp (a zero of the step's directional
 # derivative: the energy's critical point along the step), bt (backtracking on |F|)
 LINESEARCHES = ("l2", "cp", "bt")
+# where the u Newton starts at a new load: none (the last converged u, Newton's first step the
+# tangent predictor) or secant (extrapolated from the last two steps; phasefield.md)
+PREDICTORS = ("none", "secant")
 # geometric: the crack is a cut of the mesh (a released symmetry line in the quarter model);
 # band: an uncut mesh with the crack as an initial phase field z = 0 on the crack line (the
 # optimal AT1 profile 1 − (1 − d/2ε)² around it), held by irreversibility;
@@ -97,6 +101,7 @@ def resolve_phasefield(given):
             raise InputError(key, value, "true or false")
     _one_of("fracture.nucleation", fr["nucleation"], tuple(NUCLEATION))
     _one_of("solver.linesearch", sv["linesearch"], LINESEARCHES)
+    _one_of("solver.predictor", sv["predictor"], PREDICTORS)
     if fr["nucleation"] == "none" and fr["sigma_hs_scatter"] is not None:
         raise InputError("fracture.sigma_hs_scatter", fr["sigma_hs_scatter"],
                          "a strength scatter needs nucleation: drucker-prager")

@@ -35,6 +35,7 @@ from . import compat as C
 from .admissibility import InversionCheck
 
 FORMULATIONS = ("mixed", "p1", "p2")
+PREDICTORS = ("secant", "none")   # where Newton starts at a new load (HyperelasticSolver)
 
 
 class WeightedMeasure:
@@ -67,7 +68,9 @@ class HyperelasticSolver:
     only at quadrature points where it is > 0 (e.g. where the material is not broken).
     `linesearch`: PETSc's Newton line search (bt: backtracking on |F|; l2: secant on |F|²).
     `floor_factor`: |F| within this factor of the state's round-off floor counts as converged
-    (`_roundoff_floor`; 0 turns it off).
+    (`_roundoff_floor`; 0 turns it off). `predictor`: where Newton starts a solve at a new load:
+    "secant" (extrapolated from the last two converged states) or "none" (the last converged
+    state; Newton's first step, lifted to the new boundary values, is then the tangent predictor).
 
     `axisymmetric`: x = r, y = z (see the module docstring); then `hoop` is λ_θ = 1 + u_r/r
     (else None: plane strain), `dx` and `ds` are weighted by r, and energies and reactions
@@ -77,9 +80,12 @@ class HyperelasticSolver:
                  quadrature_degree=None, rtol=1e-10, atol=1e-10, max_iterations=25,
                  petsc_prefix="hyper_", degradation=(1.0, 1.0), tension_only=False,
                  ln_floor=None, inversion_mask=None, axisymmetric=False, linesearch="bt",
-                 floor_factor=FLOOR_FACTOR):
+                 floor_factor=FLOOR_FACTOR, predictor="secant"):
         if formulation not in FORMULATIONS:
             raise InputError("formulation", formulation, f"must be one of {FORMULATIONS}")
+        if predictor not in PREDICTORS:
+            raise InputError("predictor", predictor, f"must be one of {PREDICTORS}")
+        self.predictor = predictor
         self.domain, self.material, self.formulation = domain, material, formulation
         self.axisymmetric = bool(axisymmetric)
         msh = domain.mesh
@@ -253,8 +259,8 @@ class HyperelasticSolver:
     def _predict(self, t):
         """Secant predictor from the last two converged states (it meets the new boundary
         values, which are linear in t). Without history Newton's lifted first step is the
-        tangent predictor."""
-        if len(self._history) == 2:
+        tangent predictor (and so it is with predictor "none")."""
+        if self.predictor == "secant" and len(self._history) == 2:
             (t0, x0), (t1, x1) = self._history
             if t1 != t0:
                 s = (t - t1) / (t1 - t0)
