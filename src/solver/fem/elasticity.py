@@ -258,8 +258,9 @@ class HyperelasticSolver:
 
     def _predict(self, t):
         """Secant predictor from the last two converged states (it meets the new boundary
-        values, which are linear in t). Without history Newton's lifted first step is the
-        tangent predictor (and so it is with predictor "none")."""
+        values, which are linear in t). With predictor "none", or without history, Newton
+        starts from the last converged state and its lifted first step is the tangent
+        predictor."""
         if self.predictor == "secant" and len(self._history) == 2:
             (t0, x0), (t1, x1) = self._history
             if t1 != t0:
