@@ -13,6 +13,9 @@ fig2_to_failure.png (force and dissipated energy against λ).
 
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/fig2_to_failure.py --out DIR   # runs both, in parallel
     .venv/bin/python benchmarks/fig2_to_failure.py --out DIR --collect                  # only tabulate DIR
+
+With `--only horizontal` (or vertical) only that crack is run or tabulated; the other crack's
+rows of the CSV are kept as they are.
 """
 
 import argparse
@@ -42,10 +45,10 @@ def case(crack):
             "output": {"fields": False, "picture": True}}
 
 
-def run(out):
+def run(out, cracks):
     out.mkdir(parents=True, exist_ok=True)
     procs = []
-    for crack in CRACKS:
+    for crack in cracks:
         cfg = out / f"{crack}.yaml"
         cfg.write_text(yaml.safe_dump(case(crack)))
         env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
@@ -56,10 +59,10 @@ def run(out):
         p.wait()
 
 
-def collect(out):
-    """The histories of both runs (the checkpoint's rows while a run is still going)."""
+def collect(out, cracks):
+    """The histories of the runs of `cracks` (the checkpoint's rows while a run is still going)."""
     frames = []
-    for crack in CRACKS:
+    for crack in cracks:
         done = out / f"out-{crack}"
         if (done / "history.csv").exists():
             hist = pd.read_csv(done / "history.csv")
@@ -98,14 +101,20 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, required=True, help="folder for the two runs")
     ap.add_argument("--collect", action="store_true", help="only tabulate and draw the runs in --out")
+    ap.add_argument("--only", nargs="+", choices=CRACKS, default=list(CRACKS),
+                    help="run (or tabulate) only these cracks; the CSV keeps the other's rows")
     args = ap.parse_args()
     if not args.collect:
-        run(args.out)
-    df = collect(args.out)
+        run(args.out, args.only)
     keep = ["crack", "stretch", "force", "elastic_energy", "dissipated_energy", "growth_H", "growth_V",
             "passes", "status", "reason"]
     res = ROOT / "benchmarks" / "results"
-    df[keep].to_csv(res / "fig2_to_failure.csv", index=False)
+    df = collect(args.out, args.only)[keep]
+    path = res / "fig2_to_failure.csv"
+    if path.exists():
+        old = pd.read_csv(path)
+        df = pd.concat([old[~old.crack.isin(args.only)], df], ignore_index=True)
+    df.to_csv(path, index=False)
     plot(df, res / "fig2_to_failure.png")
     for crack, g in df.groupby("crack"):
         i = g.force.idxmax()
