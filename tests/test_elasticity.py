@@ -178,6 +178,28 @@ def test_both_predictors_reach_the_exact_stress():
         HyperelasticSolver(rectangle_domain(nx=2, ny=2), mat, "p1", predictor="tangent")
 
 
+def test_a_reused_jacobian_reaches_the_exact_stress_with_fewer_factorizations():
+    """The same uniaxial ramp with `reuse_jacobian`: the K factored last is kept while |F|
+    falls tenfold per iteration (a modified Newton), so the solves of later loads reuse the
+    K of earlier ones. The state is the same (exact stress to 1e-8 at every load) with fewer
+    Jacobians assembled and factored."""
+    mat = NeoHookean(mu=1.0, nu=0.45)
+    loads = [0.02 * k for k in range(1, 11)]
+    jacobians = {}
+    for reuse in (False, True):
+        s = HyperelasticSolver(rectangle_domain(L=2.0, H=1.0, nx=4, ny=2), mat, "mixed",
+                               [Dirichlet("left", 0), Dirichlet("bottom", 1),
+                                Dirichlet("top", 1, per_load=1.0)], predictor="none",
+                               reuse_jacobian=reuse)
+        for t in loads:
+            s.solve(t)
+            assert s.reaction("top", 1) == pytest.approx(
+                2.0 * uniaxial_plane_strain_stress(mat, 1.0 + t), rel=1e-8)
+        jacobians[reuse] = s.stats["jacobians"]
+        s.destroy()
+    assert jacobians[True] < jacobians[False], jacobians
+
+
 def test_points_inverted_at_the_start_do_not_block_newton():
     """With an inversion mask (as the phase field sets it), a starting state that is already
     inverted at unmasked points (a broken point whose z rose again) is not rejected outright:

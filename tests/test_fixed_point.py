@@ -1,7 +1,7 @@
 """Other ways of solving the same equations reach the same state as the default staggered
 passes (l2 line search in the u Newton, started from the last converged u): the coupled
-Newton on (u, p, z), the u Newton with the cp line search, and the u Newton started from the
-secant predictor. Checked on the Fig. 3(a) layer at ν = 0.4995 (quick mesh, h = ε/3)
+Newton on (u, p, z), the u Newton with the cp line search, the u Newton started from the
+secant predictor, and the u Newton with a fresh Jacobian in every iteration. Checked on the Fig. 3(a) layer at ν = 0.4995 (quick mesh, h = ε/3)
 through the stretches where the vertical arm starts to grow."""
 
 import numpy as np
@@ -72,6 +72,20 @@ def test_the_secant_predictor_reaches_the_same_states(staggered, tmp_path):
     assert (secant["parameters"]["solver"]["predictor"],
             alone["parameters"]["solver"]["predictor"]) == ("secant", "none")
     same_states(pd.read_csv(tmp_path / "history.csv"), history)
+
+
+def test_a_fresh_jacobian_in_every_iteration_reaches_the_same_states(staggered, tmp_path):
+    """The default u Newton keeps its factored Jacobian while |F| falls tenfold per iteration
+    (`solver.reuse_jacobian`); assembling and factoring it afresh in every iteration reaches the
+    same states, with at least a fifth more factorizations (measured: 1 553 against 1 055 on
+    this layer to a growth of a)."""
+    alone, history = staggered
+    fresh = run_phasefield(case(reuse_jacobian=False), tmp_path, progress=None)
+    assert fresh["status"] == "ok"
+    assert (fresh["parameters"]["solver"]["reuse_jacobian"],
+            alone["parameters"]["solver"]["reuse_jacobian"]) == (False, True)
+    same_states(pd.read_csv(tmp_path / "history.csv"), history)
+    assert fresh["stats"]["jacobians"] > 1.2 * alone["stats"]["jacobians"], (fresh["stats"], alone["stats"])
 
 
 def test_a_coupled_attempt_restores_what_it_fails_and_hands_on_what_it_solves():

@@ -44,6 +44,7 @@ SHORT = {"geometry": {"crack": "cross", "a": 0.1, "D": 4.0, "H": 1.0},
     ({"solver": {"hold_broken": "yes"}}, "solver.hold_broken"),
     ({"solver": {"linesearch": "basic"}}, "solver.linesearch"),
     ({"solver": {"predictor": "tangent"}}, "solver.predictor"),
+    ({"solver": {"reuse_jacobian": "yes"}}, "solver.reuse_jacobian"),
     ({"fracture": {"eta_kappa": "match"}}, "fracture.eta_kappa"),
     ({"fracture": {"eta_kappa": 0.0}}, "fracture.eta_kappa"),
 ])

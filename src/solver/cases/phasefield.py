@@ -29,7 +29,7 @@ PHASEFIELD_DEFAULTS = {
     "solver": {"tol_z": 1e-4, "max_passes": 200, "acceleration": "anderson", "max_cutbacks": 8,
                "switch": "lagged", "max_newton": 50, "time_limit": 14400.0, "max_total_passes": None,
                "hold_broken": True, "refine_passes": 2, "monolithic_after": None, "linesearch": "l2",
-               "predictor": "none"},
+               "predictor": "none", "reuse_jacobian": True},
     "output": {"fields": True, "picture": True},
 }
 KINEMATICS = ("plane-strain", "axisymmetric")
@@ -95,7 +95,7 @@ def resolve_phasefield(given):
                         high=100_000, why="staggered passes of a step before the coupled Newton")
     checks.check_number(cfg, "solver.refine_passes", integer=True, low=0, high=5,
                         why="solves again from λ = 1, refined where the crack left the mesh")
-    for key, value in (("solver.hold_broken", sv["hold_broken"]),
+    for key, value in (("solver.hold_broken", sv["hold_broken"]), ("solver.reuse_jacobian", sv["reuse_jacobian"]),
                        ("output.fields", cfg["output"]["fields"]), ("output.picture", cfg["output"]["picture"])):
         if not isinstance(value, bool):
             raise InputError(key, value, "true or false")

@@ -52,6 +52,10 @@ class WeightedMeasure:
         return (integrand * self.weight) * self.measure
 
 
+#: a reused Jacobian (`reuse_jacobian`) is assembled and factored afresh for the next Newton
+#: iteration once an iteration has reduced |F| by less than this factor
+#: (0.1 took less time than 0.3 or 0.5 where a crack runs at fixed load: docs/phasefield.md)
+REUSE_CONTRACTION = 0.1
 STALL_ITERATIONS = 10   # Newton gives up after this many iterations without a new best |F|
 # |F| within this factor of the round-off floor estimate counts as converged: the estimate is
 # one sample of the rounding of the state, while assembling F rounds every quadrature term as
@@ -80,12 +84,13 @@ class HyperelasticSolver:
                  quadrature_degree=None, rtol=1e-10, atol=1e-10, max_iterations=25,
                  petsc_prefix="hyper_", degradation=(1.0, 1.0), tension_only=False,
                  ln_floor=None, inversion_mask=None, axisymmetric=False, linesearch="bt",
-                 floor_factor=FLOOR_FACTOR, predictor="secant"):
+                 floor_factor=FLOOR_FACTOR, predictor="secant", reuse_jacobian=False):
         if formulation not in FORMULATIONS:
             raise InputError("formulation", formulation, f"must be one of {FORMULATIONS}")
         if predictor not in PREDICTORS:
             raise InputError("predictor", predictor, f"must be one of {PREDICTORS}")
         self.predictor = predictor
+        self.reuse_jacobian = bool(reuse_jacobian)
         self.domain, self.material, self.formulation = domain, material, formulation
         self.axisymmetric = bool(axisymmetric)
         msh = domain.mesh
@@ -163,7 +168,7 @@ class HyperelasticSolver:
             self.comm, petsc_prefix,
             {"snes_type": "newtonls", "snes_linesearch_type": linesearch, "ksp_type": "preonly",
              "pc_type": "cholesky", "pc_factor_mat_solver_type": "mumps"},
-            self._assemble_residual, self.b, self._assemble_jacobian, self.A)
+            self._assemble_residual, self.b, self._jacobian_callback, self.A)
         self.snes.setTolerances(rtol=rtol, atol=atol, stol=0.0, max_it=max_iterations)
         self.snes.setConvergenceTest(self._converged)
 
@@ -173,7 +178,10 @@ class HyperelasticSolver:
         self.linesearch = PETSc.Options().getString(petsc_prefix + "snes_linesearch_type", linesearch)
         # steps whose |F| ended at the round-off floor, solves retried with backtracking
         # and solves that started from a state inverted at unmasked points
-        self.stats = {"floor_accepts": 0, "backtrack_retries": 0, "inverted_starts": 0}
+        self.stats = {"floor_accepts": 0, "backtrack_retries": 0, "inverted_starts": 0,
+                      "jacobians": 0}
+        self._refresh = True     # the next Newton iteration assembles and factors K afresh
+        self._f_last = None      # |F| of the last iterate (the contraction of the reused K)
         self.floor_factor = float(floor_factor)      # 0: the round-off floor is not accepted
         self._floor = 0.0
         self._delta, self._Ad = self.A.createVecRight(), self.A.createVecLeft()
@@ -194,6 +202,21 @@ class HyperelasticSolver:
             return
         assembly.residual(b, self.residual_form, self.jacobian_form, self.bcs, self.x)
         self.timings["residual"] += time.perf_counter() - t0
+
+    def _jacobian_callback(self, snes, x, A, P):
+        """K for this Newton iteration. With `reuse_jacobian`, the K assembled and factored last
+        (possibly in an earlier solve) is kept while Newton's |F| still falls by REUSE_CONTRACTION
+        per iteration: a modified Newton, which converges to the same tolerance. Staggered
+        phase-field passes solve at nearly the same state again and again, and the
+        factorization is most of an iteration's cost (PETSc refactors only a changed matrix)."""
+        if self.reuse_jacobian and not self._refresh:
+            t0 = time.perf_counter()
+            self._floor = self._roundoff_floor(A, x)
+            self.timings["jacobian"] += time.perf_counter() - t0
+            return
+        self._assemble_jacobian(snes, x, A, P)
+        self._refresh = False
+        self.stats["jacobians"] += 1
 
     def _assemble_jacobian(self, snes, x, A, P):
         t0 = time.perf_counter()
@@ -233,6 +256,9 @@ class HyperelasticSolver:
                 self._r0 = fnorm if fnorm > 0 else 1.0
         elif fnorm < self._best[0]:
             self._best = (fnorm, it)
+        if it > 0 and not fnorm <= REUSE_CONTRACTION * self._f_last:
+            self._refresh = True
+        self._f_last = fnorm
         if fnorm <= atol * self._r0 or (it > 0 and fnorm <= rtol * self._f0):
             return PETSc.SNES.ConvergedReason.CONVERGED_FNORM_ABS
         if it > 0 and fnorm <= self.floor_factor * self._floor:
@@ -304,6 +330,7 @@ class HyperelasticSolver:
             self.x.array[:] = start
             self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
             self._set_linesearch("bt")
+            self._refresh = True
             try:
                 reason, extra = self._newton()
                 its += extra
@@ -316,6 +343,7 @@ class HyperelasticSolver:
         self.inversion.exempt = None
         ok = reason > 0 and np.all(np.isfinite(self.x.array)) and min_J > 0
         if not ok:
+            self._refresh = True
             self.x.array[:] = saved
             self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
             self.set_load(self.current_load)

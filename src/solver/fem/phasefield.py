@@ -93,7 +93,8 @@ class PhaseFieldSolver:
                                           tension_only=tension_only, ln_floor=ln_floor,
                                           inversion_mask=ufl.min_value(z, self.z_u) - BROKEN,
                                           petsc_prefix="pf_u_",
-                                          **{"linesearch": "l2", "predictor": "none", **elastic_options})
+                                          **{"linesearch": "l2", "predictor": "none", "reuse_jacobian": True,
+                                             **elastic_options})
         el = self.elastic
         dx = el.dx
 
