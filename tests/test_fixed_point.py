@@ -1,8 +1,9 @@
 """Other ways of solving the same equations reach the same state as the default staggered
 passes (l2 line search in the u Newton, started from the last converged u): the coupled
 Newton on (u, p, z), the u Newton with the cp line search, the u Newton started from the
-secant predictor, and the u Newton with a fresh Jacobian in every iteration. Checked on the Fig. 3(a) layer at ν = 0.4995 (quick mesh, h = ε/3)
-through the stretches where the vertical arm starts to grow."""
+secant predictor, and the u Newton with a fresh Jacobian in every iteration. Checked on the
+Fig. 3(a) layer at ν = 0.4995 (quick mesh, h = ε/3) through the stretches where the vertical
+arm starts to grow."""
 
 import numpy as np
 import pandas as pd
