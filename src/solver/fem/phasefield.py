@@ -155,6 +155,7 @@ class PhaseFieldSolver:
             from .monolithic import MonolithicNewton
             self.monolithic = MonolithicNewton(self)
         self.current_load = 0.0
+        self._damping = 1.0
         self.last_iterations = 0
         self.stats = {"passes": 0, "u_newton": 0, "z_newton": 0, "z_halvings": 0}
         self.timings = {"u": 0.0, "z": 0.0}
@@ -209,14 +210,23 @@ class PhaseFieldSolver:
         """u at the current z. When a crack runs, one z update can open it further than Newton
         can follow from the last u; then the z update since the last converged u is halved (a
         convex combination, so within the bounds) and u retried, up to `max_z_halvings` times.
-        This only damps the fixed-point iteration; its fixed point is unchanged."""
+        The next z update of the step starts from the damping that worked (`_damping`), which
+        doubles back towards 1 with each u solve that converges at once: a failed u solve
+        costs 10–20 Newton iterations, and in a crack that runs at fixed load most full
+        updates after a halving failed again. This only damps the fixed-point iteration; its
+        fixed point is unchanged."""
         t0 = time.perf_counter()
         n = self.n_owned
+        if self._damping < 1.0:
+            self.z.x.array[:] = self.z_u.x.array + self._damping * (self.z.x.array - self.z_u.x.array)
+            self.z.x.scatter_forward()
         try:
             for attempt in range(self.max_z_halvings + 1):
                 try:
                     its = self.elastic.solve(t)
                     self.z_u.x.array[:] = self.z.x.array
+                    if attempt == 0:
+                        self._damping = min(1.0, 2.0 * self._damping)
                     return its
                 except SolveError as err:
                     step = self.comm.allreduce(float(np.abs(self.z.x.array[:n] - self.z_u.x.array[:n])
@@ -226,6 +236,7 @@ class PhaseFieldSolver:
                     self.z.x.array[:] = 0.5 * (self.z.x.array + self.z_u.x.array)
                     self.z.x.scatter_forward()
                     self.stats["z_halvings"] += 1
+                    self._damping *= 0.5
                     log.debug("λ−1 = %.6g: u failed after a z update of %.3g (%s); halved", t, step, err)
                     if accel is not None:
                         accel.reset()
@@ -235,6 +246,7 @@ class PhaseFieldSolver:
     def _passes(self, t):
         """Staggered passes at load t until max|Δz| < tol_z; returns their number."""
         accel = Anderson(self.anderson_depth, self.comm) if self.acceleration == "anderson" else None
+        self._damping = 1.0     # of the z updates (`_solve_u`), per step
         n = self.n_owned
         # the coupled Newton after `monolithic_after` passes, and as many after each success;
         # a failure doubles the wait (the iterate is far from its basin, as in a crack that
