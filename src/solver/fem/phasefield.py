@@ -155,7 +155,6 @@ class PhaseFieldSolver:
             from .monolithic import MonolithicNewton
             self.monolithic = MonolithicNewton(self)
         self.current_load = 0.0
-        self._damping = 1.0
         self.last_iterations = 0
         self.stats = {"passes": 0, "u_newton": 0, "z_newton": 0, "z_halvings": 0}
         self.timings = {"u": 0.0, "z": 0.0}
@@ -218,8 +217,7 @@ class PhaseFieldSolver:
         t0 = time.perf_counter()
         n = self.n_owned
         if self._damping < 1.0:
-            self.z.x.array[:] = self.z_u.x.array + self._damping * (self.z.x.array - self.z_u.x.array)
-            self.z.x.scatter_forward()
+            self._damp_z(self._damping)
         try:
             for attempt in range(self.max_z_halvings + 1):
                 try:
@@ -233,8 +231,7 @@ class PhaseFieldSolver:
                                                      .max(initial=0.0)), op=MPI.MAX)
                     if attempt == self.max_z_halvings or step == 0.0:
                         raise
-                    self.z.x.array[:] = 0.5 * (self.z.x.array + self.z_u.x.array)
-                    self.z.x.scatter_forward()
+                    self._damp_z(0.5)
                     self.stats["z_halvings"] += 1
                     self._damping *= 0.5
                     log.debug("λ−1 = %.6g: u failed after a z update of %.3g (%s); halved", t, step, err)
@@ -242,6 +239,11 @@ class PhaseFieldSolver:
                         accel.reset()
         finally:
             self.timings["u"] += time.perf_counter() - t0
+
+    def _damp_z(self, w):
+        """z ← z_u + w (z − z_u), 0 < w ≤ 1: a convex combination, so within the bounds."""
+        self.z.x.array[:] = self.z_u.x.array + w * (self.z.x.array - self.z_u.x.array)
+        self.z.x.scatter_forward()
 
     def _passes(self, t):
         """Staggered passes at load t until max|Δz| < tol_z; returns their number."""
