@@ -94,6 +94,12 @@ def curves(ax, runs, draw):
     return pd.concat(tables, ignore_index=True) if tables else pd.DataFrame()
 
 
+def fixed(value, digits=2):
+    """`value` to `digits` decimals, with no sign on a value that rounds to zero (a coordinate
+    on a symmetry line is often −1e-19 mm, which plain formatting prints as "-0.00")."""
+    return f"{round(float(value), digits) + 0.0:.{digits}f}"
+
+
 def plain_log_ticks(ax):
     """Tick labels of a log y axis as plain numbers (0.95, 1.2, not 9.5×10⁻¹); the minor ticks
     are labelled too when the axis spans less than a decade."""

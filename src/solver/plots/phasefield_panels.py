@@ -6,7 +6,7 @@ import pandas as pd
 
 from ..layer.critical import critical_stretch
 from ..layer.geometry import LayerGeometry
-from .common import ARM_NAMES, curves, flat, labels, status_note
+from .common import ARM_NAMES, curves, fixed, flat, labels, status_note
 from .zfield import draw_z, shown_nodes
 
 
@@ -50,11 +50,11 @@ def panel_contours(sf, spec, studies):
                    if first else "no growth")
         away = side.get("nucleated_elsewhere")
         if away:
-            outcome = (f"{outcome if first else 'no arm grows'}\na crack nucleates at x = {away['x']:.2f} mm,"
+            outcome = (f"{outcome if first else 'no arm grows'}\na crack nucleates at x = {fixed(away['x'])} mm,"
                        f" λ = {away['stretch']:.3f}")
         if run.case["geometry"]["crack"] == "none" and len(run.table):
             last = run.table.iloc[-1]     # nucleation: where z is smallest
-            outcome = f"min z = {last.min_z:.2f} at (x, y) = ({last.min_z_x:.2f}, {last.min_z_y:.2f}) mm"
+            outcome = f"min z = {last.min_z:.2f} at (x, y) = ({fixed(last.min_z_x)}, {fixed(last.min_z_y)}) mm"
             if last.growth_H > 0 or last.growth_V > 0:    # extents = size of the broken zone
                 outcome += f"\nbroken zone {last.growth_H:.2g} × {last.growth_V:.2g} mm (x × y)"
         if run.snapshot is None:
