@@ -224,15 +224,17 @@ def natural_rubber_auto(tmp_path_factory):
 
 def test_a_crack_nucleated_off_the_refined_mesh_is_refined_and_the_run_stays_ok(natural_rubber, natural_rubber_auto):
     """The same layer refined only along the mid-plane, where it does not break: its crack
-    nucleates near the plate in cells of 0.28 mm (`unresolved` at λ = 1.105), and the run is
-    solved again on a mesh refined where that damage went. It ends `ok` and agrees with the
+    nucleates near the plate in cells of 0.28 mm (`unresolved` at λ = 1.105), and the run goes
+    on on a mesh refined where that damage went, from the state of λ = 1.07 carried over: at
+    1.08 the coarse cells had begun to damage (z = 0.95). It ends `ok` and agrees with the
     mesh refined by hand: the same nucleation point (within 2h), force within 0.5 % and the
     broken zone's height within 5 % at every λ (measured: 0.13 % and 2.7 %)."""
     side, df = natural_rubber_auto
     assert side["status"] == "ok", side["reason"]
     meshes = side["refinement"]["meshes"]
     assert len(meshes) == 1 and meshes[0]["last_stretch"] == pytest.approx(1.105)
-    assert "does not resolve ε" in meshes[0]["reason"] and "solved again" in side["reason"]
+    assert meshes[0]["went_on_from"] == pytest.approx(1.07)
+    assert "does not resolve ε" in meshes[0]["reason"] and "refined where the crack went" in side["reason"]
     assert side["mesh"]["n_cells"] > meshes[0]["n_cells"]
     hand_side, hand = natural_rubber
     h = hand_side["h_paths"]

@@ -142,10 +142,11 @@ def eval_at_points(u, points):
     size = u.function_space.element.value_size if hasattr(u.function_space.element, "value_size") \
         else int(np.prod(u.ufl_shape)) if u.ufl_shape else 1
     out = np.full((points.shape[0], max(size, 1)), np.nan)
-    for i in range(points.shape[0]):
-        links = cells.links(i)
-        if len(links):
-            out[i] = u.eval(points[i], links[:1])
+    offsets = np.asarray(cells.offsets)
+    found = np.flatnonzero(offsets[1:] > offsets[:-1])
+    if len(found):     # one evaluation of all points, each in the first cell that holds it
+        first = np.asarray(cells.array)[offsets[found]].astype(np.int32)
+        out[found] = np.asarray(u.eval(points[found], first)).reshape(len(found), -1)
     return out
 
 

@@ -30,7 +30,7 @@ from ..errors import Limit, PassLimit, SolveError, TimeLimit
 from ..physics.fracture import BROKEN
 from ..physics.materials import bulk_degradation
 from ..physics.nucleation import nominal_stresses
-from . import assembly, loading
+from . import assembly, loading, transfer
 from . import compat as C
 from .anderson import Anderson
 from .elasticity import HyperelasticSolver
@@ -396,6 +396,36 @@ class PhaseFieldSolver:
         self.current_load = load
         self.passes_used = int(passes_used)
 
+    def carried_fields(self):
+        """The fields of the current state that another mesh's solver takes up (`carry_from`):
+        {"u", "p" (None unless mixed), "z"} as Functions on this mesh."""
+        return {"u": self.elastic.displacement(), "p": self.elastic.pressure(), "z": self.z}
+
+    def carry_from(self, fields, load, passes_used=0):
+        """Go on from a converged state at load `load` of a solver on another mesh of the same
+        domain (`carried_fields`), interpolated at the nodes of this mesh (`transfer`); a band
+        pre-crack set on this mesh stays (z is the smaller of the two). Collective. Returns
+        False (and changes nothing) if a node lies outside the other mesh or the carried
+        displacement inverts an element at a point where the material is not broken."""
+        el = self.elastic
+        w, z = el.w.copy(), self.z.copy()
+        left = 0
+        if el.formulation == "mixed":
+            for i, name in enumerate(("u", "p")):
+                left += transfer.carry(fields[name], w, *el.W.sub(i).collapse())
+        else:
+            left += transfer.carry(fields["u"], w)
+        left += transfer.carry(fields["z"], z)
+        if self.comm.allreduce(left, op=MPI.SUM):
+            return False
+        saved = el.x.array.copy(), self.z.x.array.copy()
+        z_new = np.minimum(np.clip(z.x.array, 0.0, 1.0), self.z.x.array)
+        self.restore(load, w.x.array[: len(el.x.array)].copy(), z_new, z_new, np.nan, passes_used)
+        if el.material.positive_J and not el.min_jacobian() > 0.0:
+            self.restore(0.0, saved[0], saved[1], saved[1], np.nan, passes_used)
+            return False
+        return True
+
     # ---------------------------------------------------------------- outputs
     def energies(self):
         """{"elastic", "dissipated"} of the model, N (per unit depth, N·mm/mm; N·mm per
@@ -486,6 +516,12 @@ class PhaseFieldSolver:
             i = np.flatnonzero(broken)[np.argmax(self._cell_h[broken])]
             local = (float(self._cell_h[i]), *map(float, self.coords[self._cell_dofs[i]].mean(axis=0)))
         return max(self.comm.allgather(local), key=lambda v: v[0])
+
+    def min_z_coarse(self, h_max):
+        """Smallest z at the vertices of the cells longer than h_max (mm), over all ranks; 1
+        when no cell is: has damage begun where the mesh does not resolve ε?"""
+        zc = self.z.x.array[self._cell_dofs[self._cell_h > h_max]]
+        return self.comm.allreduce(float(zc.min(initial=1.0)), op=MPI.MIN)
 
     def damaged_cells(self, below):
         """Vertex coordinates (n, 3, 2), mm, of the owned cells with a vertex where z < below."""

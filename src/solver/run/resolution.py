@@ -2,12 +2,18 @@
 reaches a cell longer than ε/2: an unstable run past the refined path, or a crack nucleated
 elsewhere) or the pre-crack, so that no result is the coarse mesh's:
 
-* refined where the crack went: the case is solved again from λ = 1 on a mesh that also has
-  h = (h/ε)·ε over the cells where z < REFINE_BELOW and a margin around them
-  (`solver.layer.refinement`), up to `solver.refine_passes` times; the table is that of the
-  last mesh, the sidecar's `refinement` lists every mesh given up on. Then `unresolved`. The
-  refined meshes are built from the case's geometry (a mesh given by --mesh is used until the
-  first refinement) and kept with the checkpoint, so that a resumed run goes on on its mesh.
+* refined where the crack went: the case goes on on a mesh that also has h = (h/ε)·ε over
+  the cells where z < REFINE_BELOW and a margin around them (`solver.layer.refinement`), up
+  to `solver.refine_passes` times. It goes on from the last tabled step at which the cells
+  that do not resolve ε were still intact (z ≥ INTACT at all their vertices): that state is
+  carried over to the new mesh (`fem.transfer`) and the rows up to it are kept. Before that
+  step the coarse cells were elastic, so the coarse mesh only changed the state by its
+  discretisation error of the elastic field there. Without such a step (damage off the
+  refined mesh from the first step on), or if the carried state does not fit the new mesh,
+  the case is solved again from λ = 1. The sidecar's `refinement` lists every mesh given up
+  on and where the next one went on from; after `solver.refine_passes` meshes, `unresolved`.
+  The refined meshes are built from the case's geometry (a mesh given by --mesh is used until
+  the first refinement) and kept with the checkpoint, so that a resumed run goes on on its mesh.
 * a running crack ends a run that waits for an arm growth: an arm that has run by
   `stop.arm_growth` on the resolved mesh in the passes of a step, and then cannot finish the
   step there (it runs on into coarse cells or is still running after `solver.max_passes`),
@@ -32,6 +38,9 @@ from .driver import Stop
 #: the points refined on the next mesh: damaged well past the diffuse zone ahead of a crack
 #: (z = 0.5 lies about 0.6ε from the crack line of the optimal AT1 profile)
 REFINE_BELOW = 0.5
+#: a vertex with z at or above this is intact: AT1 keeps z = 1 until the driving force passes
+#: its threshold, so z just below 1 is damage that has begun
+INTACT = 0.999
 
 
 class ResolutionRules:
@@ -40,6 +49,7 @@ class ResolutionRules:
     running_step = None  # the step stopped in its passes with its arm running (_stop_if_running)
     _reached = None      # what the passes of the step so far have shown (_stop_if_running)
     nucleated = None     # the first crack seen away from the pre-crack: {"stretch", "x", "y", ...}
+    _carry = None        # (rows, load, state) of the last tabled step whose damage the mesh resolves
 
     def restore_state(self, meta):
         """Take up what a checkpoint's `meta` saved (resume_state): the refinement, the crack
@@ -122,8 +132,15 @@ class ResolutionRules:
                     raise Stop(stop.status, stop.reason + self._refined()) from None
                 self._refine_where_damaged(stop, progress)
 
+    def _note_resolved(self):
+        """After a tabled step: keep its state if the cells that do not resolve ε are intact
+        (where a refined mesh would go on from, should the crack leave this one later)."""
+        if self.pf.min_z_coarse(self.cfg["fracture"]["eps"] / 2.0) >= INTACT:
+            self._carry = (len(self.rows), self.pf.current_load, self.pf.state())
+
     def _refine_where_damaged(self, stop, progress):
-        """Start again from λ = 1 on a mesh that also resolves ε where z < REFINE_BELOW now."""
+        """Go on on a mesh that also resolves ε where z < REFINE_BELOW now: from the state of
+        the last step whose damage the old mesh resolved, else from λ = 1."""
         pf, geom = self.pf, self.geometry
         h = geom.refine_paths[0][4]
         plateau = geom.r_plateau * h / geom.h_tip
@@ -134,19 +151,31 @@ class ResolutionRules:
             dataclasses.replace(geom, refine_paths=geom.refine_paths + paths).validate()
         except (ValueError, InputError) as err:
             raise Stop("unresolved", f"{stop.reason}; not refined: {err}") from None
-        self.refinements.append({"last_stretch": self.rows[-1]["stretch"], "reason": stop.reason,
-                                 "n_cells": self.mesh_stats["n_cells"], "added": len(paths)})
-        if progress:
-            progress(f"the crack left the mesh that resolves ε at λ = {self.rows[-1]['stretch']:.4f}; "
-                     f"solving again from λ = 1 on a mesh refined where it went ({len(paths)} paths)")
-        used = pf.passes_used
+        record = {"last_stretch": self.rows[-1]["stretch"], "reason": stop.reason,
+                  "n_cells": self.mesh_stats["n_cells"], "added": len(paths), "went_on_from": 1.0}
+        self.refinements.append(record)
+        used, carried, fields = pf.passes_used, self._carry, None
+        if carried is not None:
+            n, load, state = carried
+            pf.restore(load, **state)              # back to that step on the old mesh
+            fields, kept = pf.carried_fields(), self.rows[:n]
         self.added += paths
-        self.resumed = self.nucleated = self._reached = None
+        self.resumed = self._reached = self._carry = None
         self.ckpt.discard_steps()
         if self.comm.rank == 0:
             self.ckpt.mesh_path.unlink(missing_ok=True)      # this run's own mesh, replaced
         self.restart(dataclasses.replace(geom, refine_paths=geom.refine_paths + paths), self.ckpt.mesh_path)
         self.pf.passes_used = used           # solver.max_total_passes bounds every mesh's passes
+        if fields is not None and self.pf.carry_from(fields, load, used):
+            self.rows, record["went_on_from"] = kept, 1.0 + load
+            self._note_resolved()
+            self.ckpt.save(self.rows, load, meta=self.resume_state(), **self.pf.state())
+        if self.nucleated is not None and self.nucleated["stretch"] > record["went_on_from"]:
+            self.nucleated = None            # seen after the step the new mesh goes on from
+        if progress:
+            progress(f"the crack left the mesh that resolves ε at λ = {record['last_stretch']:.4f}; going "
+                     f"on from λ = {record['went_on_from']:.4f} on a mesh refined where it went "
+                     f"({len(paths)} paths{', the state carried over' if len(self.rows) else ''})")
 
     def ok_reason(self):
         return super().ok_reason() + self._refined()
@@ -154,5 +183,6 @@ class ResolutionRules:
     def _refined(self):
         if not self.refinements:
             return ""
-        left = ", ".join(f"{r['n_cells']} cells at λ = {r['last_stretch']:.4f}" for r in self.refinements)
-        return f" (solved again, refined where the crack went; it left the coarser meshes: {left})"
+        left = "; ".join(f"{r['n_cells']} cells at λ = {r['last_stretch']:.4f}, the next mesh going on "
+                         f"from λ = {r.get('went_on_from', 1.0):.4f}" for r in self.refinements)
+        return f" (refined where the crack went; it left the coarser meshes: {left})"
