@@ -371,3 +371,15 @@ def test_a_disc_whose_broken_material_carries_almost_nothing_breaks_by_a_penny_c
     snap = np.load(tmp_path / "disc" / "snapshot.npz")
     X, z = snap["X"], snap["z"]
     assert X[z < 0.05, 0].min() < 1e-9           # the broken zone reaches the axis: centred
+
+
+def test_a_point_on_a_mirror_line_reads_zero_in_a_run_reason():
+    """Where a crack nucleated is stated to the µm, and a coordinate on a mirror line, which
+    carries round-off (−4.31e-21 mm, as seen on the mid-plane), reads 0.000, not −4.31e-21."""
+    from types import SimpleNamespace
+
+    from solver.run.resolution import ResolutionRules
+
+    run = SimpleNamespace(cfg={"stop": {"arm_growth": 0.2}})
+    text = ResolutionRules._nucleated_text(run, {"x": 2.41, "y": -4.31e-21, "size_x": 0.3, "size_y": 0.05})
+    assert "at (x, y) = (2.410, 0.000) mm" in text

@@ -35,6 +35,7 @@ from ..io.checkpoint import Checkpoint
 from ..layer.cracks import FORCE_FACTOR
 from ..physics.fracture import PhaseFieldModel
 from ..physics.nucleation import make_nucleation, patch_factors
+from ..plots.common import fixed
 from ..plots.zfield import picture
 from .driver import Run, Stop, execute
 from .driver import record_invalid as _record_invalid
@@ -165,7 +166,7 @@ class PhaseFieldRun(ResolutionRules, Run):
             # the crack has left the mesh that resolves ε (an unstable run past the refined
             # path, or a crack nucleated elsewhere): what follows would be the mesh's, not ε's
             raise Stop("unresolved", f"at λ = {row['stretch']:.5g} the broken zone reached a cell of h = "
-                       f"{h_broken:.3g} mm at (x, y) = ({hx:.3g}, {hy:.3g}) mm, which does not "
+                       f"{h_broken:.3g} mm at (x, y) = ({fixed(hx, 3)}, {fixed(hy, 3)}) mm, which does not "
                        f"resolve ε = {fr['eps']:g} mm (h <= ε/2 needed); the rows up to here "
                        f"are kept; refine there (geometry.refine, geometry.path_length)")
         self._stop_if_nucleated(row)

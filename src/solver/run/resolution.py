@@ -33,6 +33,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..layer.refinement import cell_points, damage_paths
+from ..plots.common import fixed
 from .driver import Stop
 
 #: the points refined on the next mesh: damaged well past the diffuse zone ahead of a crack
@@ -107,7 +108,7 @@ class ResolutionRules:
                          f"not in the table){self._refined()}")
 
     def _nucleated_text(self, e):
-        return (f"a crack nucleated away from the pre-crack, at (x, y) = ({e['x']:.3g}, {e['y']:.3g}) mm "
+        return (f"a crack nucleated away from the pre-crack, at (x, y) = ({fixed(e['x'], 3)}, {fixed(e['y'], 3)}) mm "
                 f"(broken over {e['size_x']:.2g} × {e['size_y']:.2g} mm), before either arm grew by "
                 f"{self.cfg['stop']['arm_growth']:g} mm")
 
