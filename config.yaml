@@ -102,7 +102,7 @@ jcurves:
 # stop.arm_growth (what its figure needs; also within a step whose crack then runs on past the
 # refined mesh) or when its budget of staggered passes (solver.max_total_passes, all steps,
 # attempts and meshes) is used up, recorded as status "budget". A crack that leaves the mesh
-# that resolves ε makes the run start again on a mesh refined where it went (docs/cases.md).
+# that resolves ε makes the run go on on a mesh refined where it went (docs/cases.md).
 # No wall-time limit (time_limit: null): what a figure shows must not depend on how busy the
 # machine was. The quick runs use at most ~700 passes.
 phasefield:

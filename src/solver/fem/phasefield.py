@@ -396,10 +396,33 @@ class PhaseFieldSolver:
         self.current_load = load
         self.passes_used = int(passes_used)
 
-    def carried_fields(self):
-        """The fields of the current state that another mesh's solver takes up (`carry_from`):
-        {"u", "p" (None unless mixed), "z"} as Functions on this mesh."""
-        return {"u": self.elastic.displacement(), "p": self.elastic.pressure(), "z": self.z}
+    def carried_fields(self, state=None):
+        """The fields that another mesh's solver takes up (`carry_from`), of the current state
+        or of `state` (a `state()` of this solver): {"u", "p" (None unless mixed), "z"}, copies
+        on this mesh. Uses no PETSc object, so it works after `destroy` too."""
+        el = self.elastic
+        w, z = el.w.copy(), self.z.copy()
+        if state is not None:
+            w.x.array[: len(state["w"])] = state["w"]      # the owned dofs, then the ghosts
+            w.x.scatter_forward()
+            z.x.array[:] = state["z"]
+        if el.formulation == "mixed":
+            return {"u": w.sub(0).collapse(), "p": w.sub(1).collapse(), "z": z}
+        return {"u": w, "p": None, "z": z}
+
+    def cell_sizes(self):
+        """The longest edge of each cell (mm) as a DG0 Function (where another mesh is fine)."""
+        V0 = C.functionspace(self.Vz.mesh, "DG", 0)
+        h = fem.Function(V0)
+        h.x.array[C.cell_dofs(V0)[: len(self._cell_h), 0]] = self._cell_h
+        h.x.scatter_forward()
+        return h
+
+    def coarse_vertices(self, h_max):
+        """Mask over the z dofs: vertices of a cell longer than h_max (mm)."""
+        mask = np.zeros(len(self.z.x.array), dtype=bool)
+        mask[self._cell_dofs[self._cell_h > h_max].ravel()] = True
+        return mask
 
     def carry_from(self, fields, load, passes_used=0):
         """Go on from a converged state at load `load` of a solver on another mesh of the same
@@ -516,12 +539,6 @@ class PhaseFieldSolver:
             i = np.flatnonzero(broken)[np.argmax(self._cell_h[broken])]
             local = (float(self._cell_h[i]), *map(float, self.coords[self._cell_dofs[i]].mean(axis=0)))
         return max(self.comm.allgather(local), key=lambda v: v[0])
-
-    def min_z_coarse(self, h_max):
-        """Smallest z at the vertices of the cells longer than h_max (mm), over all ranks; 1
-        when no cell is: has damage begun where the mesh does not resolve ε?"""
-        zc = self.z.x.array[self._cell_dofs[self._cell_h > h_max]]
-        return self.comm.allreduce(float(zc.min(initial=1.0)), op=MPI.MIN)
 
     def damaged_cells(self, below):
         """Vertex coordinates (n, 3, 2), mm, of the owned cells with a vertex where z < below."""

@@ -161,7 +161,7 @@ class PhaseFieldRun(ResolutionRules, Run):
                      f"{gh:.3g}/{gv:.3g} mm  min z = {row['min_z']:.3f}  passes {st.newton_iterations}"
                      f"  {st.wall_time:.1f} s")
         self.ckpt.save(self.rows, t, meta=self.resume_state(), **pf.state())
-        self._note_resolved()
+        self._track_damage()
         if h_broken > fr["eps"] / 2.0:
             # the crack has left the mesh that resolves ε (an unstable run past the refined
             # path, or a crack nucleated elsewhere): what follows would be the mesh's, not ε's
@@ -200,8 +200,8 @@ class PhaseFieldRun(ResolutionRules, Run):
             progress(f"resuming from the checkpoint at λ = {1.0 + self.resumed[1]:.4f} "
                      f"({len(self.rows)} steps done)")
         if self.rows:
-            if self._carry is None:
-                self._note_resolved()        # resumed: the checkpoint's step may be one to go on from
+            if self._damaged_at is None:
+                self._track_damage(resumed=True)     # resumed: the checkpoint's damage so far
             self._stop_if_grown(self.rows[-1])
             self._stop_if_past_peak()
         todo = [lam - 1.0 for lam in jcurve_case.stretches(self.cfg) if lam - 1.0 > pf.current_load + 1e-12]

@@ -4,14 +4,18 @@ elsewhere) or the pre-crack, so that no result is the coarse mesh's:
 
 * refined where the crack went: the case goes on on a mesh that also has h = (h/ε)·ε over
   the cells where z < REFINE_BELOW and a margin around them (`solver.layer.refinement`), up
-  to `solver.refine_passes` times. It goes on from the last tabled step at which the cells
-  that do not resolve ε were still intact (z ≥ INTACT at all their vertices): that state is
-  carried over to the new mesh (`fem.transfer`) and the rows up to it are kept. Before that
-  step the coarse cells were elastic, so the coarse mesh only changed the state by its
-  discretisation error of the elastic field there. Without such a step (damage off the
-  refined mesh from the first step on), or if the carried state does not fit the new mesh,
-  the case is solved again from λ = 1. The sidecar's `refinement` lists every mesh given up
-  on and where the next one went on from; after `solver.refine_passes` meshes, `unresolved`.
+  to `solver.refine_passes` times. It goes on from the last tabled step at which the old
+  mesh's coarse cells (longer than ε/2) that the new mesh refines were still intact (z ≥
+  INTACT at their vertices): that state is carried over to the new mesh (`fem.transfer`) and
+  the rows up to it are kept. Until then the two meshes differed only where the material was
+  elastic, so going on from there differs from solving again from λ = 1 on the new mesh only
+  by the old mesh's discretisation error of the elastic field. The states such a choice can
+  need, the step before each step that damaged a coarse vertex for the first time, are kept
+  in memory (at most MAX_KEPT, thinned evenly). Without such a step (damage there from the
+  first step on, or since a resume: the vertices damaged before it count as damaged from the
+  start), or if the carried state does not fit the new mesh, the case is solved again from
+  λ = 1. The sidecar's `refinement` lists every mesh given up on and the λ the next one went
+  on from; after `solver.refine_passes` meshes, `unresolved`.
   The refined meshes are built from the case's geometry (a mesh given by --mesh is used until
   the first refinement) and kept with the checkpoint, so that a resumed run goes on on its mesh.
 * a running crack ends a run that waits for an arm growth: an arm that has run by
@@ -30,8 +34,10 @@ elsewhere) or the pre-crack, so that no result is the coarse mesh's:
 import dataclasses
 
 import numpy as np
+from mpi4py import MPI
 
 from ..errors import InputError
+from ..fem import transfer
 from ..layer.refinement import cell_points, damage_paths
 from ..plots.common import fixed
 from .driver import Stop
@@ -42,6 +48,8 @@ REFINE_BELOW = 0.5
 #: a vertex with z at or above this is intact: AT1 keeps z = 1 until the driving force passes
 #: its threshold, so z just below 1 is damage that has begun
 INTACT = 0.999
+#: the most states kept for a refined mesh to go on from (about 2.5 MB each for the Kamarei disc)
+MAX_KEPT = 48
 
 
 class ResolutionRules:
@@ -50,7 +58,10 @@ class ResolutionRules:
     running_step = None  # the step stopped in its passes with its arm running (_stop_if_running)
     _reached = None      # what the passes of the step so far have shown (_stop_if_running)
     nucleated = None     # the first crack seen away from the pre-crack: {"stretch", "x", "y", ...}
-    _carry = None        # (rows, load, state) of the last tabled step whose damage the mesh resolves
+    _damaged_at = None   # per z dof of a coarse vertex: rows when z < INTACT first (-1: not yet)
+    _coarse = None       # mask of the coarse vertices (of cells longer than ε/2) among the z dofs
+    _kept = None         # {rows: (load, state)}: the steps a refined mesh may go on from
+    _last = None         # (rows, load, state) of the last tabled step
 
     def restore_state(self, meta):
         """Take up what a checkpoint's `meta` saved (resume_state): the refinement, the crack
@@ -133,15 +144,43 @@ class ResolutionRules:
                     raise Stop(stop.status, stop.reason + self._refined()) from None
                 self._refine_where_damaged(stop, progress)
 
-    def _note_resolved(self):
-        """After a tabled step: keep its state if the cells that do not resolve ε are intact
-        (where a refined mesh would go on from, should the crack leave this one later)."""
-        if self.pf.min_z_coarse(self.cfg["fracture"]["eps"] / 2.0) >= INTACT:
-            self._carry = (len(self.rows), self.pf.current_load, self.pf.state())
+    def _track_damage(self, resumed=False):
+        """After a tabled step (or on resuming, `resumed`): note the coarse vertices where
+        damage has begun (z < INTACT) for the first time, and keep the state of the step before
+        (what a mesh refined there can go on from). On resuming, the damage of the checkpoint's
+        state counts as begun at the start."""
+        pf, n = self.pf, len(self.rows)
+        if self._damaged_at is None:
+            self._coarse = pf.coarse_vertices(self.cfg["fracture"]["eps"] / 2.0)
+            self._damaged_at = np.full(len(self._coarse), -1)
+            self._kept = {}
+        new = self._coarse & (pf.z.x.array < INTACT) & (self._damaged_at < 0)
+        self._damaged_at[new] = 0 if resumed else n
+        if self.comm.allreduce(int(new.any()), op=MPI.MAX) and self._last is not None:
+            self._kept[self._last[0]] = self._last[1:]
+            if len(self._kept) > MAX_KEPT:      # thin out evenly, keeping the first and the last
+                for k in sorted(self._kept)[1:-1:2]:
+                    del self._kept[k]
+        self._last = (n, pf.current_load, pf.state())
+
+    def _go_on_from(self, old_points, damaged_at):
+        """(rows, load, state) of the latest kept step at which the coarse vertices at
+        `old_points` (n, 2) of the old mesh, damaged first at `damaged_at` rows (-1: not yet),
+        were intact wherever the new mesh (`self.pf`) resolves ε; None if there is none
+        after λ = 1. Collective."""
+        limit = self.cfg["fracture"]["eps"] / 2.0
+        pts = np.zeros((len(old_points), 3))
+        pts[:, :2] = old_points
+        h_new = transfer.values_at(self.pf.cell_sizes(), pts, self.comm)[:, 0]
+        refined = (h_new <= limit) & (damaged_at >= 0)      # NaN (outside) compares False
+        first = self.comm.allreduce(int(damaged_at[refined].min(initial=2 ** 62)), op=MPI.MIN)
+        steps = {**self._kept, self._last[0]: self._last[1:]} if self._last else {}
+        usable = [k for k in steps if 0 < k < first]
+        return (max(usable), *steps[max(usable)]) if usable else None
 
     def _refine_where_damaged(self, stop, progress):
         """Go on on a mesh that also resolves ε where z < REFINE_BELOW now: from the state of
-        the last step whose damage the old mesh resolved, else from λ = 1."""
+        the last step whose damage the old mesh resolved (`_go_on_from`), else from λ = 1."""
         pf, geom = self.pf, self.geometry
         h = geom.refine_paths[0][4]
         plateau = geom.r_plateau * h / geom.h_tip
@@ -155,28 +194,27 @@ class ResolutionRules:
         record = {"last_stretch": self.rows[-1]["stretch"], "reason": stop.reason,
                   "n_cells": self.mesh_stats["n_cells"], "added": len(paths), "went_on_from": 1.0}
         self.refinements.append(record)
-        used, carried, fields = pf.passes_used, self._carry, None
-        if carried is not None:
-            n, load, state = carried
-            pf.restore(load, **state)              # back to that step on the old mesh
-            fields, kept = pf.carried_fields(), self.rows[:n]
+        used, rows, old = pf.passes_used, self.rows, pf
+        old_points, damaged_at = pf.coords[self._coarse], self._damaged_at[self._coarse]
         self.added += paths
-        self.resumed = self._reached = self._carry = None
+        self.resumed = self._reached = None
         self.ckpt.discard_steps()
         if self.comm.rank == 0:
             self.ckpt.mesh_path.unlink(missing_ok=True)      # this run's own mesh, replaced
         self.restart(dataclasses.replace(geom, refine_paths=geom.refine_paths + paths), self.ckpt.mesh_path)
         self.pf.passes_used = used           # solver.max_total_passes bounds every mesh's passes
-        if fields is not None and self.pf.carry_from(fields, load, used):
-            self.rows, record["went_on_from"] = kept, 1.0 + load
-            self._note_resolved()
-            self.ckpt.save(self.rows, load, meta=self.resume_state(), **self.pf.state())
+        start = self._go_on_from(old_points, damaged_at)
+        self._damaged_at = self._last = self._kept = None       # of the old mesh
+        if start is not None and self.pf.carry_from(old.carried_fields(start[2]), start[1], used):
+            self.rows, record["went_on_from"] = rows[: start[0]], 1.0 + start[1]
+            self._track_damage(resumed=True)
+            self.ckpt.save(self.rows, start[1], meta=self.resume_state(), **self.pf.state())
         if self.nucleated is not None and self.nucleated["stretch"] > record["went_on_from"]:
             self.nucleated = None            # seen after the step the new mesh goes on from
         if progress:
             progress(f"the crack left the mesh that resolves ε at λ = {record['last_stretch']:.4f}; going "
                      f"on from λ = {record['went_on_from']:.4f} on a mesh refined where it went "
-                     f"({len(paths)} paths{', the state carried over' if len(self.rows) else ''})")
+                     f"({len(paths)} paths{', the state carried over' if self.rows else ''})")
 
     def ok_reason(self):
         return super().ok_reason() + self._refined()
