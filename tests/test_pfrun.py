@@ -374,12 +374,13 @@ def test_a_disc_whose_broken_material_carries_almost_nothing_breaks_by_a_penny_c
 
 
 def test_a_point_on_a_mirror_line_reads_zero_in_a_run_reason():
-    """Where a crack nucleated is stated to the µm, and a coordinate on a mirror line, which
-    carries round-off (−4.31e-21 mm, as seen on the mid-plane), reads 0.000, not −4.31e-21."""
+    """Where a crack nucleated and its size are stated to the µm, and a coordinate or a size on
+    a mirror line, which carries round-off (−4.31e-21 mm, 6.5e-20 mm, as seen on the
+    mid-plane), reads 0.000."""
     from types import SimpleNamespace
 
     from solver.run.resolution import ResolutionRules
 
     run = SimpleNamespace(cfg={"stop": {"arm_growth": 0.2}})
-    text = ResolutionRules._nucleated_text(run, {"x": 2.41, "y": -4.31e-21, "size_x": 0.3, "size_y": 0.05})
-    assert "at (x, y) = (2.410, 0.000) mm" in text
+    text = ResolutionRules._nucleated_text(run, {"x": 2.41, "y": -4.31e-21, "size_x": 0.34, "size_y": 6.5e-20})
+    assert "at (x, y) = (2.410, 0.000) mm (broken over 0.340 × 0.000 mm)" in text

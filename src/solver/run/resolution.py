@@ -120,7 +120,7 @@ class ResolutionRules:
 
     def _nucleated_text(self, e):
         return (f"a crack nucleated away from the pre-crack, at (x, y) = ({fixed(e['x'], 3)}, {fixed(e['y'], 3)}) mm "
-                f"(broken over {e['size_x']:.2g} × {e['size_y']:.2g} mm), before either arm grew by "
+                f"(broken over {fixed(e['size_x'], 3)} × {fixed(e['size_y'], 3)} mm), before either arm grew by "
                 f"{self.cfg['stop']['arm_growth']:g} mm")
 
     def _stop_if_nucleated(self, row):
