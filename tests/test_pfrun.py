@@ -274,6 +274,37 @@ def test_a_run_killed_after_its_refinement_resumes_on_the_refined_mesh(natural_r
     assert df.force.values == pytest.approx(ref.force.values, rel=1e-4)
 
 
+def test_a_run_killed_before_its_refinement_goes_on_from_the_same_step(natural_rubber_auto, tmp_path):
+    """SIGKILL once the checkpoint holds λ = 1.09 (or 1.1): after the coarse cells near the
+    plate began to damage (1.08), before the crack leaves the resolved mesh (1.105). Start
+    again: the resumed run takes up the state kept for the refined mesh (λ = 1.07) and the
+    record of where damage began, so its refined mesh goes on from the same step as the
+    uninterrupted run's (not from λ = 1), and the history is the same (force to 1e-4, the
+    staggered tolerance)."""
+    ckpt = tmp_path / ".killed.checkpoint"
+
+    def damaged_before_refinement():
+        for step in ckpt.glob("step-*[0-9]"):
+            try:
+                state = json.loads((step / "state.json").read_text())
+            except (OSError, ValueError):
+                continue
+            if len(state["rows"]) >= 3 and not state["meta"].get("added"):
+                return bool(state["meta"].get("kept"))
+        return False
+
+    res = _kill_and_rerun(_natural_rubber_case(MID_PLANE_ONLY), tmp_path, damaged_before_refinement, within=600)
+    assert res.returncode == 0, res.stderr[-2000:]
+    side = json.loads((tmp_path / "killed" / "phasefield.json").read_text())
+    ref_side, ref = natural_rubber_auto
+    assert side["status"] == "ok" and 1.09 - 1e-9 <= side["resumed_from"] < 1.105
+    assert side["refinement"] == ref_side["refinement"]
+    assert side["refinement"]["meshes"][0]["went_on_from"] == pytest.approx(1.07)
+    df = pd.read_csv(tmp_path / "killed" / "history.csv")
+    assert list(df.stretch) == pytest.approx(list(ref.stretch))
+    assert df.force.values == pytest.approx(ref.force.values, rel=1e-4)
+
+
 def test_axisymmetric_poker_chip_nucleates_at_the_centre_later(tmp_path):
     """The same poker chip as a disc (axisymmetric, x = r): a crack again nucleates at the
     centre (z < 0.5 within 2.5ε of it), but later than in plane strain (λ ≈ 1.016 there): in a

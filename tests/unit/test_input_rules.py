@@ -191,6 +191,29 @@ def test_checkpoint_is_one_unit_a_kill_leaves_the_previous_step(tmp_path, monkey
         Checkpoint(out, {"case": 1})
 
 
+def test_kept_states_live_while_a_saved_step_names_them(tmp_path, monkeypatch):
+    """A kept state is written as one unit, read back by a resumed run while the last saved
+    step names it in `keep`, and removed once a newer complete step no longer does (or the
+    steps are discarded); a kill while writing one leaves nothing that loads."""
+    ck = Checkpoint(tmp_path / "run", {"case": 1})
+    ck.save_kept(2, z=np.full(3, 0.8))
+    ck.save([{"stretch": 1.01}], 0.01, keep=[2], z=np.full(3, 0.7))
+    assert np.all(Checkpoint(tmp_path / "run", {"case": 1}).load_kept(2)["z"] == 0.8)
+    real = Path.rename
+    monkeypatch.setattr(Path, "rename", lambda self, target: (_ for _ in ()).throw(KeyboardInterrupt()))
+    with pytest.raises(KeyboardInterrupt):
+        ck.save_kept(5, z=np.full(3, 0.6))
+    monkeypatch.setattr(Path, "rename", real)
+    assert ck.load_kept(5) is None
+    ck.save([{"stretch": 1.01}, {"stretch": 1.02}], 0.02, keep=[2], z=np.full(3, 0.5))
+    assert sorted(p.name for p in ck.dir.iterdir()) == ["kept-000002", "step-000002"]
+    ck.save_kept(5, z=np.full(3, 0.6))
+    ck.save([{"stretch": 1.01}] * 3, 0.03, keep=[5], z=np.full(3, 0.4))
+    assert sorted(p.name for p in ck.dir.iterdir()) == ["kept-000005", "step-000003"]
+    ck.discard_steps()
+    assert list(ck.dir.iterdir()) == []
+
+
 def test_only_complete_results_that_mismatch_are_reported_and_none_is_removed(tmp_path):
     running = tmp_path / "running"          # a job still writing: no SHA256SUMS yet
     running.mkdir()

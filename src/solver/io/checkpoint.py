@@ -7,7 +7,10 @@ saved step, `step-000012/`, holding `state.json` (parameter hash, ranks, complet
 and one `rank<r>.npz` per rank (the local arrays). A step is written into
 `step-000012.partial/` and renamed when every file is in it, so a checkpoint is one unit: a
 kill at any moment leaves the previous complete step (the newest complete one is loaded, the
-older and partial ones are removed at the next save). Only these files are ever removed.
+older and partial ones are removed at the next save). Earlier states that the run may need
+again (a refined mesh going on from one of them) are folders `kept-000007/` of the same
+`rank<r>.npz` form, written the same way; each saved step names the ones it relies on, and
+the others are removed once a newer step is complete. Only these files are ever removed.
 """
 
 import hashlib
@@ -22,6 +25,7 @@ from mpi4py import MPI
 from ..errors import InputError
 
 _STEP = re.compile(r"^step-(\d{6})(\.partial)?$")
+_KEPT = re.compile(r"^kept-(\d{6})(\.partial)?$")
 # files of the earlier one-level layout (state.json + rank<r>.npz): known, never loaded
 _LEGACY = re.compile(r"^(state(\.tmp)?\.json|rank\d+(\.tmp)?\.npz)$")
 
@@ -51,7 +55,7 @@ class Checkpoint:
 
     @staticmethod
     def _ours(p):
-        return p.name == "mesh.msh" or bool(_STEP.match(p.name) or _LEGACY.match(p.name))
+        return p.name == "mesh.msh" or bool(_STEP.match(p.name) or _KEPT.match(p.name) or _LEGACY.match(p.name))
 
     @property
     def mesh_path(self):
@@ -93,9 +97,10 @@ class Checkpoint:
         self.meta = state.get("meta") or {}
         return state["rows"], state["load"], arrays
 
-    def save(self, rows, load, meta=None, **arrays):
+    def save(self, rows, load, meta=None, keep=(), **arrays):
         """Save the completed step (collective): every rank's arrays, the rows and `meta` (a
-        JSON-able dict, `self.meta` after `load`), as one unit."""
+        JSON-able dict, `self.meta` after `load`), as one unit. `keep`: the numbers of the
+        kept states (`save_kept`) this step relies on; the others are removed after it."""
         self.n += 1
         part = self._step_dir(self.n, partial=True)
         if self.comm.rank == 0:
@@ -108,20 +113,48 @@ class Checkpoint:
                 {"key": self.key, "ranks": self.comm.size, "load": load, "rows": rows,
                  "meta": meta or {}}, default=float))
             part.rename(self._step_dir(self.n))
-            self._delete_steps(before=self.n)   # older steps, partial ones, the legacy layout
+            self._delete_steps(before=self.n, keep=keep)   # older steps, unused kept states
         self.comm.barrier()
 
-    def _delete_steps(self, before=None):
+    def _kept_dir(self, k, partial=False):
+        return self.dir / (f"kept-{k:06d}" + (".partial" if partial else ""))
+
+    def save_kept(self, k, **arrays):
+        """Keep the local arrays of an earlier state under the number `k` (collective), for a
+        resumed run to take up with `load_kept` while a saved step names k in its `keep`."""
+        part, done = self._kept_dir(k, partial=True), self._kept_dir(k)
+        if self.comm.rank == 0:
+            for p in (part, done):       # left by a run killed before a step named it
+                shutil.rmtree(p, ignore_errors=True)
+            part.mkdir()
+        self.comm.barrier()
+        np.savez(part / f"rank{self.comm.rank}.npz", **arrays)
+        self.comm.barrier()
+        if self.comm.rank == 0:
+            part.rename(done)
+        self.comm.barrier()
+
+    def load_kept(self, k):
+        """This rank's arrays of the kept state k, or None if they cannot be read (collective)."""
+        try:
+            with np.load(self._kept_dir(k) / f"rank{self.comm.rank}.npz") as data:
+                arrays = {name: data[name] for name in data.files}
+        except (OSError, ValueError):
+            arrays = None
+        return arrays if self.comm.allreduce(arrays is not None, op=MPI.LAND) else None
+
+    def _delete_steps(self, before=None, keep=()):
         """Rank 0: remove the step folders (those numbered below `before` and the partial ones,
-        or all) and the legacy layout's files; nothing else."""
+        or all), the kept states not in `keep` and the legacy layout's files; nothing else."""
         for p in self.dir.iterdir():
-            m = _STEP.match(p.name)
-            if (m and (before is None or int(m[1]) < before or m[2])) or _LEGACY.match(p.name):
+            m, kept = _STEP.match(p.name), _KEPT.match(p.name)
+            if ((m and (before is None or int(m[1]) < before or m[2]))
+                    or (kept and (kept[2] or int(kept[1]) not in keep)) or _LEGACY.match(p.name)):
                 shutil.rmtree(p) if p.is_dir() else p.unlink()
 
     def discard_steps(self):
-        """Remove the saved steps (collective), keeping the folder and its mesh: the run starts
-        again on another mesh, which it writes to `mesh_path` next."""
+        """Remove the saved steps and kept states (collective), keeping the folder and its
+        mesh: the run starts again on another mesh, which it writes to `mesh_path` next."""
         self.comm.barrier()
         if self.comm.rank == 0 and self.dir.is_dir():
             self._delete_steps()

@@ -84,6 +84,8 @@ class PhaseFieldRun(ResolutionRules, Run):
         self.columns = COLUMNS
         self.ckpt = Checkpoint(out_dir, self.cfg, self.comm)
         self.resumed = self.ckpt.load()
+        # stays when a refinement starts the solver again (which clears self.resumed)
+        self.resumed_from = None if self.resumed is None else 1.0 + self.resumed[1]
         if self.comm.rank == 0 and self.resumed is None:
             self.ckpt.mesh_path.unlink(missing_ok=True)    # a mesh of other parameters
         self.comm.barrier()
@@ -160,8 +162,9 @@ class PhaseFieldRun(ResolutionRules, Run):
             progress(f"λ = {row['stretch']:.4f}  force = {row['force']:.4g} {self.force_unit}  growth H/V = "
                      f"{gh:.3g}/{gv:.3g} mm  min z = {row['min_z']:.3f}  passes {st.newton_iterations}"
                      f"  {st.wall_time:.1f} s")
-        self.ckpt.save(self.rows, t, meta=self.resume_state(), **pf.state())
-        self._track_damage()
+        state = pf.state()
+        self._track_damage(state=state)
+        self._checkpoint(t, state)
         if h_broken > fr["eps"] / 2.0:
             # the crack has left the mesh that resolves ε (an unstable run past the refined
             # path, or a crack nucleated elsewhere): what follows would be the mesh's, not ε's
@@ -201,7 +204,7 @@ class PhaseFieldRun(ResolutionRules, Run):
                      f"({len(self.rows)} steps done)")
         if self.rows:
             if self._damaged_at is None:
-                self._track_damage(resumed=True)     # resumed: the checkpoint's damage so far
+                self._resume_damage()     # resumed: the checkpoint's record of the damage so far
             self._stop_if_grown(self.rows[-1])
             self._stop_if_past_peak()
         todo = [lam - 1.0 for lam in jcurve_case.stretches(self.cfg) if lam - 1.0 > pf.current_load + 1e-12]
@@ -243,7 +246,7 @@ class PhaseFieldRun(ResolutionRules, Run):
     def describe(self):
         pf = self.pf
         running = self.running_step
-        return {"resumed_from": None if self.resumed is None else 1.0 + self.resumed[1],
+        return {"resumed_from": self.resumed_from,
                 "first_growth": next(({"stretch": r["stretch"], "arm": r["leading_arm"]}
                                       for r in self.rows if r["leading_arm"] != "none"),
                                      running and running.get("running_arm") and

@@ -11,10 +11,11 @@ elsewhere) or the pre-crack, so that no result is the coarse mesh's:
   elastic, so going on from there differs from solving again from λ = 1 on the new mesh only
   by the old mesh's discretisation error of the elastic field. The states such a choice can
   need, the step before each step that damaged a coarse vertex for the first time, are kept
-  in memory (at most MAX_KEPT, thinned evenly). Without such a step (damage there from the
-  first step on, or since a resume: the vertices damaged before it count as damaged from the
-  start), or if the carried state does not fit the new mesh, the case is solved again from
-  λ = 1. The sidecar's `refinement` lists every mesh given up on and the λ the next one went
+  with the checkpoint (at most MAX_KEPT, thinned evenly), and each checkpoint holds the step
+  at which every coarse vertex was first damaged, so that a resumed run chooses as the run
+  would have without the interruption. Without such a step (damage there from the first step
+  on; or a checkpoint without that record: its damage then counts as begun at the start), or
+  if the carried state does not fit the new mesh, the case is solved again from λ = 1. The sidecar's `refinement` lists every mesh given up on and the λ the next one went
   on from; after `solver.refine_passes` meshes, `unresolved`.
   The refined meshes are built from the case's geometry (a mesh given by --mesh is used until
   the first refinement) and kept with the checkpoint, so that a resumed run goes on on its mesh.
@@ -62,10 +63,14 @@ class ResolutionRules:
     _coarse = None       # mask of the coarse vertices (of cells longer than ε/2) among the z dofs
     _kept = None         # {rows: (load, state)}: the steps a refined mesh may go on from
     _last = None         # (rows, load, state) of the last tabled step
+    _saved_damage = (None, {})   # what a resumed checkpoint held of the two: (_damaged_at, {rows: load})
 
     def restore_state(self, meta):
         """Take up what a checkpoint's `meta` saved (resume_state): the refinement, the crack
-        nucleated away from the pre-crack."""
+        nucleated away from the pre-crack, the kept states (and, from the loaded arrays of
+        `self.resumed`, the first damage of the coarse vertices)."""
+        arrays = self.resumed[2] if self.resumed is not None else {}
+        self._saved_damage = (arrays.pop("damaged_at", None), meta.get("kept", {}))
         self.refinements = list(meta.get("refinements", []))
         self.added = tuple(map(tuple, meta.get("added", [])))
         self.geometry = dataclasses.replace(self.geometry,
@@ -78,7 +83,27 @@ class ResolutionRules:
 
     def resume_state(self):
         return {"added": [list(p) for p in self.added], "refinements": self.refinements,
-                "nucleated": self.nucleated}
+                "nucleated": self.nucleated, "kept": {str(k): v[0] for k, v in (self._kept or {}).items()}}
+
+    def _checkpoint(self, load, state):
+        """Save the tabled step (`state`: the solver's `state()`) with what these rules need
+        to go on alike after a resume: the kept states it relies on, the coarse vertices' first
+        damage."""
+        extra = {} if self._damaged_at is None else {"damaged_at": self._damaged_at}
+        self.ckpt.save(self.rows, load, meta=self.resume_state(), keep=sorted(self._kept or ()),
+                       **state, **extra)
+
+    def _resume_damage(self):
+        """On resuming: the coarse vertices' first damage and the kept states as the
+        checkpoint saved them; without them, its damage counts as begun at the start.
+        Collective."""
+        damaged_at, kept = self._saved_damage
+        states = {int(k): (load, self.ckpt.load_kept(int(k))) for k, load in kept.items()}
+        if damaged_at is None or any(s is None for _, s in states.values()):
+            return self._track_damage(resumed=True)
+        self._coarse = self.pf.coarse_vertices(self.cfg["fracture"]["eps"] / 2.0)
+        self._damaged_at, self._kept = damaged_at, states
+        self._last = (len(self.rows), self.pf.current_load, self.resumed[2])
 
     def _stop_if_running(self, t, extent, passes, parts):
         """End the run in the passes of a step that has shown what the run waits for on the
@@ -144,11 +169,11 @@ class ResolutionRules:
                     raise Stop(stop.status, stop.reason + self._refined()) from None
                 self._refine_where_damaged(stop, progress)
 
-    def _track_damage(self, resumed=False):
+    def _track_damage(self, resumed=False, state=None):
         """After a tabled step (or on resuming, `resumed`): note the coarse vertices where
         damage has begun (z < INTACT) for the first time, and keep the state of the step before
         (what a mesh refined there can go on from). On resuming, the damage of the checkpoint's
-        state counts as begun at the start."""
+        state counts as begun at the start. `state`: the solver's `state()` if already taken."""
         pf, n = self.pf, len(self.rows)
         if self._damaged_at is None:
             self._coarse = pf.coarse_vertices(self.cfg["fracture"]["eps"] / 2.0)
@@ -156,12 +181,14 @@ class ResolutionRules:
             self._kept = {}
         new = self._coarse & (pf.z.x.array < INTACT) & (self._damaged_at < 0)
         self._damaged_at[new] = 0 if resumed else n
-        if self.comm.allreduce(int(new.any()), op=MPI.MAX) and self._last is not None:
+        needed = len(self.refinements) < self.cfg["solver"]["refine_passes"]   # a mesh to go on to
+        if needed and self.comm.allreduce(int(new.any()), op=MPI.MAX) and self._last is not None:
             self._kept[self._last[0]] = self._last[1:]
+            self.ckpt.save_kept(self._last[0], **self._last[2])
             if len(self._kept) > MAX_KEPT:      # thin out evenly, keeping the first and the last
                 for k in sorted(self._kept)[1:-1:2]:
                     del self._kept[k]
-        self._last = (n, pf.current_load, pf.state())
+        self._last = (n, pf.current_load, pf.state() if state is None else state)
 
     def _go_on_from(self, old_points, damaged_at):
         """(rows, load, state) of the latest kept step at which the coarse vertices at
@@ -194,7 +221,7 @@ class ResolutionRules:
         record = {"last_stretch": self.rows[-1]["stretch"], "reason": stop.reason,
                   "n_cells": self.mesh_stats["n_cells"], "added": len(paths), "went_on_from": 1.0}
         self.refinements.append(record)
-        used, rows, old = pf.passes_used, self.rows, pf
+        used, rows = pf.passes_used, self.rows
         old_points, damaged_at = pf.coords[self._coarse], self._damaged_at[self._coarse]
         self.added += paths
         self.resumed = self._reached = None
@@ -205,10 +232,10 @@ class ResolutionRules:
         self.pf.passes_used = used           # solver.max_total_passes bounds every mesh's passes
         start = self._go_on_from(old_points, damaged_at)
         self._damaged_at = self._last = self._kept = None       # of the old mesh
-        if start is not None and self.pf.carry_from(old.carried_fields(start[2]), start[1], used):
+        if start is not None and self.pf.carry_from(pf.carried_fields(start[2]), start[1], used):
             self.rows, record["went_on_from"] = rows[: start[0]], 1.0 + start[1]
             self._track_damage(resumed=True)
-            self.ckpt.save(self.rows, start[1], meta=self.resume_state(), **self.pf.state())
+            self._checkpoint(start[1], self._last[2])
         if self.nucleated is not None and self.nucleated["stretch"] > record["went_on_from"]:
             self.nucleated = None            # seen after the step the new mesh goes on from
         if progress:
