@@ -151,6 +151,30 @@ def test_refine_path(tmp_path):
             assert max(math.dist(xy[t[i]], xy[t[i - 1]]) for i in range(3)) <= 1.5 * h
 
 
+def test_cells_follow_the_size_law_of_the_paths(tmp_path):
+    """`path_sizes` is the size gmsh's Threshold fields ask for: at increasing distance from
+    a refine path (on the plateau and through the grading) the median longest edge of the
+    triangles lies within 15 % of it (measured: 0-3 %; single cells scatter by 0.8-1.4)."""
+    from solver.layer.refinement import path_sizes
+
+    path = (1.0, 0.0, 3.0, 0.0, 0.01)
+    geom = LayerGeometry(crack="none", a=0.0, h_tip=0.01, refine_paths=(path,))
+    build_mesh(geom, tmp_path / "p.msh")
+    mesh = read_mesh(tmp_path / "p.msh")
+    P = np.array([[mesh["xy"][n] for n in t] for t in mesh["tri"]])
+    centre = P.mean(axis=1)
+    edge = np.max([np.linalg.norm(P[:, i] - P[:, i - 1], axis=1) for i in range(3)], axis=0)
+    want = path_sizes(geom, [path], centre)
+    seen = set()
+    for y in (0.01, 0.04, 0.08, 0.12, 0.2, 0.3):
+        near = (np.abs(centre[:, 0] - 2.0) < 0.3) & (np.abs(centre[:, 1] - y) < 0.01)
+        assert near.any()
+        ratio = np.median(edge[near] / want[near])
+        assert 0.85 < ratio < 1.15, (y, ratio)
+        seen.add(round(float(np.median(want[near])), 4))
+    assert len(seen) == 4        # the plateau and three sizes of the grading were probed
+
+
 @pytest.mark.parametrize("d, a, v_up", [(0.5, 0.1, True), (0.2, 0.1, True), (0.08, 0.1, False)])
 def test_half_model_slit(tmp_path, d, a, v_up):
     geom = LayerGeometry(crack="cross-near-plate", a=a, d=d, h_tip=a / 10)

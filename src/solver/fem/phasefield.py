@@ -410,14 +410,6 @@ class PhaseFieldSolver:
             return {"u": w.sub(0).collapse(), "p": w.sub(1).collapse(), "z": z}
         return {"u": w, "p": None, "z": z}
 
-    def cell_sizes(self):
-        """The longest edge of each cell (mm) as a DG0 Function (where another mesh is fine)."""
-        V0 = C.functionspace(self.Vz.mesh, "DG", 0)
-        h = fem.Function(V0)
-        h.x.array[C.cell_dofs(V0)[: len(self._cell_h), 0]] = self._cell_h
-        h.x.scatter_forward()
-        return h
-
     def coarse_vertices(self, h_max):
         """Mask over the z dofs: vertices of a cell longer than h_max (mm)."""
         mask = np.zeros(len(self.z.x.array), dtype=bool)
@@ -540,9 +532,11 @@ class PhaseFieldSolver:
             local = (float(self._cell_h[i]), *map(float, self.coords[self._cell_dofs[i]].mean(axis=0)))
         return max(self.comm.allgather(local), key=lambda v: v[0])
 
-    def damaged_cells(self, below):
-        """Vertex coordinates (n, 3, 2), mm, of the owned cells with a vertex where z < below."""
-        return self.coords[self._cell_dofs[(self.z.x.array[self._cell_dofs] < below).any(axis=1)]]
+    def damaged_cells(self, below, longer_than=0.0):
+        """Vertex coordinates (n, 3, 2), mm, of the owned cells longer than `longer_than` (mm)
+        with a vertex where z < below."""
+        damaged = (self.z.x.array[self._cell_dofs] < below).any(axis=1) & (self._cell_h > longer_than)
+        return self.coords[self._cell_dofs[damaged]]
 
     def snapshot(self):
         """z and u at the P1 nodes of a serial run: {X (n, 2) mm, u (n, 2) mm, z (n,), tri (m, 3)}

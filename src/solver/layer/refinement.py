@@ -12,6 +12,8 @@ a crack) and the first stretch of its way on are resolved.
 
 import numpy as np
 
+from ..fem.meshmetrics import distance_to_segments
+
 #: more segments than this make gmsh's size field slow (one Threshold field per segment) and
 #: mean that the damage is not a crack but a region; the run says so instead
 MAX_SEGMENTS = 400
@@ -77,3 +79,18 @@ def damage_paths(points, h, plateau, bounds):
                          f"{len(best)} refine segments (at most {MAX_SEGMENTS}): a damaged region, "
                          f"not a crack")
     return tuple(dict.fromkeys(best))  # distinct, in order
+
+
+def path_sizes(geom, paths, points):
+    """The element size (mm) that the refine `paths` ((x0, y0, x1, y1, h), ...) of the layer
+    geometry `geom` ask the mesh for at `points` (n, 2), by the law of `solver.layer.geometry`
+    that gmsh's Threshold fields implement: h within r = r_plateau·h/h_tip of the segment,
+    growing by `grading` per mm beyond, at most h_coarse (also where no path is near). What a
+    mesh is designed to have there, free of the scatter of a triangulation's actual cells."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    size = np.full(len(pts), geom.h_coarse)
+    for path in paths:
+        h = float(path[4])
+        d = distance_to_segments(pts, [path])
+        size = np.minimum(size, h + geom.grading * np.maximum(0.0, d - geom.r_plateau * h / geom.h_tip))
+    return size

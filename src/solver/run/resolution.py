@@ -3,7 +3,8 @@ reaches a cell longer than ε/2: an unstable run past the refined path, or a cra
 elsewhere) or the pre-crack, so that no result is the coarse mesh's:
 
 * refined where the crack went: the case goes on on a mesh that also has h = (h/ε)·ε over
-  the cells where z < REFINE_BELOW and a margin around them (`solver.layer.refinement`), up
+  the cells longer than ε/2 where z < REFINE_BELOW and a margin around them
+  (`solver.layer.refinement`), up
   to `solver.refine_passes` times. It goes on from the last tabled step at which the old
   mesh's coarse cells (longer than ε/2) that the new mesh refines were still intact (z ≥
   INTACT at their vertices): that state is carried over to the new mesh (`fem.transfer`) and
@@ -38,8 +39,7 @@ import numpy as np
 from mpi4py import MPI
 
 from ..errors import InputError
-from ..fem import transfer
-from ..layer.refinement import cell_points, damage_paths
+from ..layer.refinement import cell_points, damage_paths, path_sizes
 from ..plots.common import fixed
 from .driver import Stop
 
@@ -190,28 +190,32 @@ class ResolutionRules:
                     del self._kept[k]
         self._last = (n, pf.current_load, pf.state() if state is None else state)
 
-    def _go_on_from(self, old_points, damaged_at):
+    def _go_on_from(self, old_points, damaged_at, paths):
         """(rows, load, state) of the latest kept step at which the coarse vertices at
         `old_points` (n, 2) of the old mesh, damaged first at `damaged_at` rows (-1: not yet),
-        were intact wherever the new mesh (`self.pf`) resolves ε; None if there is none
-        after λ = 1. Collective."""
+        were intact wherever the added `paths` make the new mesh resolve ε; None if there is
+        none after λ = 1. Collective. The paths' size law decides, not the new mesh's cells:
+        elsewhere the two triangulations differ only by their scatter about the same sizes,
+        and a cell just over ε/2 that came out just under it is not a refined one."""
         limit = self.cfg["fracture"]["eps"] / 2.0
-        pts = np.zeros((len(old_points), 3))
-        pts[:, :2] = old_points
-        h_new = transfer.values_at(self.pf.cell_sizes(), pts, self.comm)[:, 0]
-        refined = (h_new <= limit) & (damaged_at >= 0)      # NaN (outside) compares False
+        refined = (path_sizes(self.geometry, paths, old_points) <= limit) & (damaged_at >= 0)
         first = self.comm.allreduce(int(damaged_at[refined].min(initial=2 ** 62)), op=MPI.MIN)
         steps = {**self._kept, self._last[0]: self._last[1:]} if self._last else {}
         usable = [k for k in steps if 0 < k < first]
         return (max(usable), *steps[max(usable)]) if usable else None
 
     def _refine_where_damaged(self, stop, progress):
-        """Go on on a mesh that also resolves ε where z < REFINE_BELOW now: from the state of
-        the last step whose damage the old mesh resolved (`_go_on_from`), else from λ = 1."""
+        """Go on on a mesh that also resolves ε in the cells longer than ε/2 where z <
+        REFINE_BELOW now: from the state of the last step whose damage the old mesh resolved
+        (`_go_on_from`), else from λ = 1."""
         pf, geom = self.pf, self.geometry
         h = geom.refine_paths[0][4]
         plateau = geom.r_plateau * h / geom.h_tip
-        mine = cell_points(pf.damaged_cells(REFINE_BELOW), plateau / 4.0)
+        # only where the old mesh does not resolve ε: re-refining the fringe of a resolved
+        # crack's diffuse zone would make the new mesh differ there from the step it went on
+        # from, and push that step back to where the fringe began to damage
+        mine = cell_points(pf.damaged_cells(REFINE_BELOW, longer_than=self.cfg["fracture"]["eps"] / 2.0),
+                           plateau / 4.0)
         damaged = np.concatenate(self.comm.allgather(mine))
         try:
             paths = damage_paths(damaged, h, plateau, geom.bounds())
@@ -230,7 +234,7 @@ class ResolutionRules:
             self.ckpt.mesh_path.unlink(missing_ok=True)      # this run's own mesh, replaced
         self.restart(dataclasses.replace(geom, refine_paths=geom.refine_paths + paths), self.ckpt.mesh_path)
         self.pf.passes_used = used           # solver.max_total_passes bounds every mesh's passes
-        start = self._go_on_from(old_points, damaged_at)
+        start = self._go_on_from(old_points, damaged_at, paths)
         self._damaged_at = self._last = self._kept = None       # of the old mesh
         if start is not None and self.pf.carry_from(pf.carried_fields(start[2]), start[1], used):
             self.rows, record["went_on_from"] = rows[: start[0]], 1.0 + start[1]
