@@ -55,7 +55,7 @@ class Checkpoint:
 
     @staticmethod
     def _ours(p):
-        return p.name == "mesh.msh" or bool(_STEP.match(p.name) or _KEPT.match(p.name) or _LEGACY.match(p.name))
+        return p.name == "mesh.msh" or any(r.match(p.name) for r in (_STEP, _KEPT, _LEGACY))
 
     @property
     def mesh_path(self):

@@ -94,3 +94,10 @@ def path_sizes(geom, paths, points):
         d = distance_to_segments(pts, [path])
         size = np.minimum(size, h + geom.grading * np.maximum(0.0, d - geom.r_plateau * h / geom.h_tip))
     return size
+
+
+def design_sizes(geom, points):
+    """The element size (mm) that the mesh of `geom` is built for at `points` (n, 2): the
+    `path_sizes` of its refine paths, its plate corners and its crack tips together."""
+    tips = tuple((*t.point, *t.point, geom.h_tip) for t in geom.tips())
+    return path_sizes(geom, tuple(geom.refine_paths) + geom.corner_paths() + tips, points)

@@ -101,7 +101,10 @@ class PhaseFieldRun(ResolutionRules, Run):
         if h > fr["eps"] / 2.0:
             raise InputError("fracture.eps", fr["eps"], f"the mesh on the crack paths has h = {h:.3g} mm, "
                              f"which does not resolve ε (need h <= ε/2; refine or raise ε)")
-        nuc = make_nucleation(self.material, fr, h)
+        # δ^ε is calibrated for the first mesh's h and kept on the meshes refined after it:
+        # the model must not change within a run (the rows kept from the old mesh are its)
+        self.h_model = self.h_model or h
+        nuc = make_nucleation(self.material, fr, self.h_model)
         if fr["sigma_hs_scatter"] is not None:
             scat = fr["sigma_hs_scatter"]
             V0 = C.functionspace(domain.mesh, "DG", 0)

@@ -4,20 +4,23 @@ elsewhere) or the pre-crack, so that no result is the coarse mesh's:
 
 * refined where the crack went: the case goes on on a mesh that also has h = (h/ε)·ε over
   the cells longer than ε/2 where z < REFINE_BELOW and a margin around them
-  (`solver.layer.refinement`), up
-  to `solver.refine_passes` times. It goes on from the last tabled step at which the old
-  mesh's coarse cells (longer than ε/2) that the new mesh refines were still intact (z ≥
-  INTACT at their vertices): that state is carried over to the new mesh (`fem.transfer`) and
-  the rows up to it are kept. Until then the two meshes differed only where the material was
-  elastic, so going on from there differs from solving again from λ = 1 on the new mesh only
-  by the old mesh's discretisation error of the elastic field. The states such a choice can
-  need, the step before each step that damaged a coarse vertex for the first time, are kept
-  with the checkpoint (at most MAX_KEPT, thinned evenly), and each checkpoint holds the step
-  at which every coarse vertex was first damaged, so that a resumed run chooses as the run
-  would have without the interruption. Without such a step (damage there from the first step
-  on; or a checkpoint without that record: its damage then counts as begun at the start), or
-  if the carried state does not fit the new mesh, the case is solved again from λ = 1. The sidecar's `refinement` lists every mesh given up on and the λ the next one went
-  on from; after `solver.refine_passes` meshes, `unresolved`.
+  (`solver.layer.refinement`), up to `solver.refine_passes` times. It goes on from the last
+  tabled step at which the old mesh's coarse cells (longer than ε/2) that the added paths
+  refine (their design size at most FINER times the old one) were still intact (z ≥ INTACT
+  at their vertices): that state is carried over to the new mesh (`fem.transfer`) and the
+  rows up to it are kept. Until then
+  the two meshes differed only where the material was elastic, so going on from there
+  differs from solving again from λ = 1 on the new mesh only by the old mesh's
+  discretisation error of the elastic field. The states such a choice can need, the step
+  before each step that damaged a coarse vertex for the first time, are kept with the
+  checkpoint (at most MAX_KEPT, thinned evenly), and each checkpoint holds the step at which
+  every coarse vertex was first damaged, so that a resumed run chooses as the run would have
+  without the interruption. A state that does not fit the new mesh (the carried displacement
+  inverts an unbroken element) is passed over for the kept step before it. Without such a
+  step (damage there from the first step on; or a checkpoint without that record: its damage
+  then counts as begun at the start), or if none fits, the case is solved again from λ = 1. The
+  sidecar's `refinement` lists every mesh given up on and the λ the next one went on from;
+  after `solver.refine_passes` meshes, `unresolved`.
   The refined meshes are built from the case's geometry (a mesh given by --mesh is used until
   the first refinement) and kept with the checkpoint, so that a resumed run goes on on its mesh.
 * a running crack ends a run that waits for an arm growth: an arm that has run by
@@ -39,7 +42,7 @@ import numpy as np
 from mpi4py import MPI
 
 from ..errors import InputError
-from ..layer.refinement import cell_points, damage_paths, path_sizes
+from ..layer.refinement import cell_points, damage_paths, design_sizes, path_sizes
 from ..plots.common import fixed
 from .driver import Stop
 
@@ -51,6 +54,9 @@ REFINE_BELOW = 0.5
 INTACT = 0.999
 #: the most states kept for a refined mesh to go on from (about 2.5 MB each for the Kamarei disc)
 MAX_KEPT = 48
+#: a point that the new mesh is built at most this fraction of the old size for is refined by
+#: it: finer than the scatter of a triangulation's own cells about its design size (0.8-1.4)
+FINER = 0.8
 
 
 class ResolutionRules:
@@ -63,7 +69,8 @@ class ResolutionRules:
     _coarse = None       # mask of the coarse vertices (of cells longer than ε/2) among the z dofs
     _kept = None         # {rows: (load, state)}: the steps a refined mesh may go on from
     _last = None         # (rows, load, state) of the last tabled step
-    _saved_damage = (None, {})   # what a resumed checkpoint held of the two: (_damaged_at, {rows: load})
+    _saved_damage = (None, {})   # what a resumed checkpoint held: (_damaged_at, {rows: load} kept)
+    h_model = None       # the h (mm) δ^ε is calibrated for: the first mesh's, on every mesh of the run
 
     def restore_state(self, meta):
         """Take up what a checkpoint's `meta` saved (resume_state): the refinement, the crack
@@ -76,6 +83,7 @@ class ResolutionRules:
         self.geometry = dataclasses.replace(self.geometry,
                                             refine_paths=self.geometry.refine_paths + self.added)
         self.nucleated = meta.get("nucleated")
+        self.h_model = meta.get("h_model")
 
     def mesh_source(self, given, work):
         # resumed on a refined mesh: that one (kept with the checkpoint), not --mesh
@@ -83,7 +91,8 @@ class ResolutionRules:
 
     def resume_state(self):
         return {"added": [list(p) for p in self.added], "refinements": self.refinements,
-                "nucleated": self.nucleated, "kept": {str(k): v[0] for k, v in (self._kept or {}).items()}}
+                "nucleated": self.nucleated, "h_model": self.h_model,
+                "kept": {str(k): v[0] for k, v in (self._kept or {}).items()}}
 
     def _checkpoint(self, load, state):
         """Save the tabled step (`state`: the solver's `state()`) with what these rules need
@@ -190,19 +199,17 @@ class ResolutionRules:
                     del self._kept[k]
         self._last = (n, pf.current_load, pf.state() if state is None else state)
 
-    def _go_on_from(self, old_points, damaged_at, paths):
-        """(rows, load, state) of the latest kept step at which the coarse vertices at
-        `old_points` (n, 2) of the old mesh, damaged first at `damaged_at` rows (-1: not yet),
-        were intact wherever the added `paths` make the new mesh resolve ε; None if there is
-        none after λ = 1. Collective. The paths' size law decides, not the new mesh's cells:
-        elsewhere the two triangulations differ only by their scatter about the same sizes,
-        and a cell just over ε/2 that came out just under it is not a refined one."""
-        limit = self.cfg["fracture"]["eps"] / 2.0
-        refined = (path_sizes(self.geometry, paths, old_points) <= limit) & (damaged_at >= 0)
+    def _go_on_from(self, old_points, old_sizes, damaged_at, paths):
+        """[(rows, load, state), ...]: the kept steps at which the coarse vertices at
+        `old_points` (n, 2) of the old mesh (built for `old_sizes` there), damaged first at
+        `damaged_at` rows (-1: not yet), were intact wherever the added `paths` make the new
+        mesh finer (FINER), latest first; empty if there is none after λ = 1. Collective.
+        The design sizes decide, not the new mesh's cells: elsewhere the two triangulations
+        differ only by their scatter about the same sizes."""
+        refined = (path_sizes(self.geometry, paths, old_points) <= FINER * old_sizes) & (damaged_at >= 0)
         first = self.comm.allreduce(int(damaged_at[refined].min(initial=2 ** 62)), op=MPI.MIN)
         steps = {**self._kept, self._last[0]: self._last[1:]} if self._last else {}
-        usable = [k for k in steps if 0 < k < first]
-        return (max(usable), *steps[max(usable)]) if usable else None
+        return [(k, *steps[k]) for k in sorted(steps, reverse=True) if 0 < k < first]
 
     def _refine_where_damaged(self, stop, progress):
         """Go on on a mesh that also resolves ε in the cells longer than ε/2 where z <
@@ -234,12 +241,16 @@ class ResolutionRules:
             self.ckpt.mesh_path.unlink(missing_ok=True)      # this run's own mesh, replaced
         self.restart(dataclasses.replace(geom, refine_paths=geom.refine_paths + paths), self.ckpt.mesh_path)
         self.pf.passes_used = used           # solver.max_total_passes bounds every mesh's passes
-        start = self._go_on_from(old_points, damaged_at, paths)
+        starts = self._go_on_from(old_points, design_sizes(geom, old_points), damaged_at, paths)
         self._damaged_at = self._last = self._kept = None       # of the old mesh
-        if start is not None and self.pf.carry_from(pf.carried_fields(start[2]), start[1], used):
-            self.rows, record["went_on_from"] = rows[: start[0]], 1.0 + start[1]
-            self._track_damage(resumed=True)
-            self._checkpoint(start[1], self._last[2])
+        # the latest step whose state fits the new mesh: at a strained pre-crack tip, which
+        # both meshes resolve but triangulate apart, a late state can invert an element
+        for n, load, state in starts:
+            if self.pf.carry_from(pf.carried_fields(state), load, used):
+                self.rows, record["went_on_from"] = rows[:n], 1.0 + load
+                self._track_damage(resumed=True)
+                self._checkpoint(load, self._last[2])
+                break
         if self.nucleated is not None and self.nucleated["stretch"] > record["went_on_from"]:
             self.nucleated = None            # seen after the step the new mesh goes on from
         if progress:
