@@ -246,6 +246,15 @@ def test_a_crack_nucleated_off_the_refined_mesh_is_refined_and_the_run_stays_ok(
     assert df.growth_V[grown].values == pytest.approx(hand.growth_V[grown].values, rel=0.05)
 
 
+def _saved_states(ckpt):
+    """The state.json of each complete step in the checkpoint folder `ckpt` that reads now."""
+    for step in ckpt.glob("step-*[0-9]"):
+        try:
+            yield json.loads((step / "state.json").read_text())
+        except (OSError, ValueError):
+            continue
+
+
 def test_a_run_killed_after_its_refinement_resumes_on_the_refined_mesh(natural_rubber_auto, tmp_path):
     """SIGKILL once the checkpoint holds a step of the refined mesh, start again: the run
     resumes there (same mesh, same added paths, the first mesh given up on still recorded) and
@@ -253,14 +262,7 @@ def test_a_run_killed_after_its_refinement_resumes_on_the_refined_mesh(natural_r
     ckpt = tmp_path / ".killed.checkpoint"
 
     def refined_step_saved():
-        for step in ckpt.glob("step-*[0-9]"):
-            try:
-                state = json.loads((step / "state.json").read_text())
-            except (OSError, ValueError):
-                continue
-            if state.get("meta", {}).get("added"):
-                return True
-        return False
+        return any(state.get("meta", {}).get("added") for state in _saved_states(ckpt))
 
     res = _kill_and_rerun(_natural_rubber_case(MID_PLANE_ONLY), tmp_path, refined_step_saved, within=600)
     assert res.returncode == 0, res.stderr[-2000:]
@@ -284,14 +286,8 @@ def test_a_run_killed_before_its_refinement_goes_on_from_the_same_step(natural_r
     ckpt = tmp_path / ".killed.checkpoint"
 
     def damaged_before_refinement():
-        for step in ckpt.glob("step-*[0-9]"):
-            try:
-                state = json.loads((step / "state.json").read_text())
-            except (OSError, ValueError):
-                continue
-            if len(state["rows"]) >= 3 and not state["meta"].get("added"):
-                return bool(state["meta"].get("kept"))
-        return False
+        return any(len(state["rows"]) >= 3 and not state["meta"].get("added") and state["meta"].get("kept")
+                   for state in _saved_states(ckpt))
 
     res = _kill_and_rerun(_natural_rubber_case(MID_PLANE_ONLY), tmp_path, damaged_before_refinement, within=600)
     assert res.returncode == 0, res.stderr[-2000:]

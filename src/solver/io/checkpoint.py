@@ -86,13 +86,8 @@ class Checkpoint:
         state, n = self.comm.bcast((state, n), root=0)
         if state is None:
             return None
-        try:
-            with np.load(self._step_dir(n) / f"rank{self.comm.rank}.npz") as data:
-                arrays = {k: data[k] for k in data.files}
-            ok = True
-        except (OSError, ValueError):
-            arrays, ok = None, False
-        if not self.comm.allreduce(ok, op=MPI.LAND):
+        arrays = self._read_arrays(self._step_dir(n))
+        if arrays is None:
             return None
         self.meta = state.get("meta") or {}
         return state["rows"], state["load"], arrays
@@ -103,11 +98,7 @@ class Checkpoint:
         kept states (`save_kept`) this step relies on; the others are removed after it."""
         self.n += 1
         part = self._step_dir(self.n, partial=True)
-        if self.comm.rank == 0:
-            part.mkdir()
-        self.comm.barrier()
-        np.savez(part / f"rank{self.comm.rank}.npz", **arrays)
-        self.comm.barrier()
+        self._write_arrays(part, arrays)
         if self.comm.rank == 0:
             (part / "state.json").write_text(json.dumps(
                 {"key": self.key, "ranks": self.comm.size, "load": load, "rows": rows,
@@ -126,18 +117,28 @@ class Checkpoint:
         if self.comm.rank == 0:
             for p in (part, done):       # left by a run killed before a step named it
                 shutil.rmtree(p, ignore_errors=True)
-            part.mkdir()
-        self.comm.barrier()
-        np.savez(part / f"rank{self.comm.rank}.npz", **arrays)
-        self.comm.barrier()
+        self._write_arrays(part, arrays)
         if self.comm.rank == 0:
             part.rename(done)
         self.comm.barrier()
 
     def load_kept(self, k):
         """This rank's arrays of the kept state k, or None if they cannot be read (collective)."""
+        return self._read_arrays(self._kept_dir(k))
+
+    def _write_arrays(self, folder, arrays):
+        """Create `folder` and write every rank's `arrays` into it (collective)."""
+        if self.comm.rank == 0:
+            folder.mkdir()
+        self.comm.barrier()
+        np.savez(folder / f"rank{self.comm.rank}.npz", **arrays)
+        self.comm.barrier()
+
+    def _read_arrays(self, folder):
+        """This rank's arrays in `folder`, or None on every rank if any rank cannot read its
+        own (collective)."""
         try:
-            with np.load(self._kept_dir(k) / f"rank{self.comm.rank}.npz") as data:
+            with np.load(folder / f"rank{self.comm.rank}.npz") as data:
                 arrays = {name: data[name] for name in data.files}
         except (OSError, ValueError):
             arrays = None

@@ -72,6 +72,10 @@ class LayerGeometry:
         """Radius of the h_tip plateau actually used, mm."""
         return self.r_tip if self.r_tip is not None else R_TIP_FACTOR * self.h_tip
 
+    def plateau(self, h) -> float:
+        """Half-width (mm) of the plateau of a refine path of size h: r_plateau scaled by h/h_tip."""
+        return self.r_plateau * h / self.h_tip
+
     def corner_paths(self) -> tuple:
         """Point-like refine paths at the plate corners of the model (x = D/2, y = ±H/2)."""
         h = self.h_corner if self.h_corner is not None else self.H / 100
@@ -100,7 +104,7 @@ class LayerGeometry:
 
         def path(p):
             x0_, y0_, x1_, y1_, h = (float(v) for v in p)
-            return feature(math.hypot(x1_ - x0_, y1_ - y0_), h, self.r_plateau * h / self.h_tip)
+            return feature(math.hypot(x1_ - x0_, y1_ - y0_), h, self.plateau(h))
 
         return {"background": area / (c * hc ** 2),
                 "tips": sum(feature(0.0, self.h_tip, self.r_plateau) for _ in self.tips()),

@@ -96,7 +96,7 @@ def _size_fields(geom, tip_points):
     for x0, y0, x1, y1, h in geom.refine_paths + geom.corner_paths():
         dist = f.add("MathEval")
         f.setString(dist, "F", _segment_distance(float(x0), float(y0), float(x1), float(y1)))
-        fields.append(_threshold(dist, float(h), geom.r_plateau * float(h) / geom.h_tip, geom))
+        fields.append(_threshold(dist, float(h), geom.plateau(float(h)), geom))
     field_min = f.add("Min")
     f.setNumbers(field_min, "FieldsList", fields)
     f.setAsBackgroundMesh(field_min)

@@ -84,7 +84,7 @@ def damage_paths(points, h, plateau, bounds):
 def path_sizes(geom, paths, points):
     """The element size (mm) that the refine `paths` ((x0, y0, x1, y1, h), ...) of the layer
     geometry `geom` ask the mesh for at `points` (n, 2), by the law of `solver.layer.geometry`
-    that gmsh's Threshold fields implement: h within r = r_plateau·h/h_tip of the segment,
+    that gmsh's Threshold fields implement: h within r = `geom.plateau(h)` of the segment,
     growing by `grading` per mm beyond, at most h_coarse (also where no path is near). What a
     mesh is designed to have there, free of the scatter of a triangulation's actual cells."""
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
@@ -92,7 +92,7 @@ def path_sizes(geom, paths, points):
     for path in paths:
         h = float(path[4])
         d = distance_to_segments(pts, [path])
-        size = np.minimum(size, h + geom.grading * np.maximum(0.0, d - geom.r_plateau * h / geom.h_tip))
+        size = np.minimum(size, h + geom.grading * np.maximum(0.0, d - geom.plateau(h)))
     return size
 
 

@@ -217,7 +217,7 @@ class ResolutionRules:
         (`_go_on_from`), else from λ = 1."""
         pf, geom = self.pf, self.geometry
         h = geom.refine_paths[0][4]
-        plateau = geom.r_plateau * h / geom.h_tip
+        plateau = geom.plateau(h)
         # only where the old mesh does not resolve ε: re-refining the fringe of a resolved
         # crack's diffuse zone would make the new mesh differ there from the step it went on
         # from, and push that step back to where the fringe began to damage
