@@ -7,7 +7,8 @@ a = 0.1 mm, D = 10 mm, H = 1 mm, neo-Hookean μ = 1 MPa, G_c = 0.1 N/mm, σ_ts =
 600 s (the target), for
 ν = 0.25 and 0.4995 at the quick fidelity h/ε = 1/3, and for ν = 0.4995 also at h/ε = 1/5 and
 with the bulk term degraded only in tension (`fracture.volumetric: tension`) and with the
-cp line search in the u Newton (`solver.linesearch: cp`; also at h/ε = 1/3) or with the
+cp line search in the u Newton (`solver.linesearch: cp`; also at h/ε = 1/3, and at h/ε = 1/5
+with a z update halved after 15 u Newton iterations, `solver.pass_newton: 15`) or with the
 coupled Newton after 5 passes of a step (`solver.monolithic_after: 5`, at h/ε = 1/5) or with
 the u solve of a new step started from the secant predictor (`solver.predictor: secant`, at
 h/ε = 1/5), and the
@@ -46,6 +47,8 @@ RUNS = {  # name: (study of config.yaml, its case, changes)
     "nu0.4995-cp": ("fig3", {"material.nu": 0.4995}, {"solver.linesearch": "cp"}),
     "nu0.4995-h/5-cp": ("fig3", {"material.nu": 0.4995},
                         {"fracture.h_over_eps": 0.2, "solver.linesearch": "cp"}),
+    "nu0.4995-h/5-cp-budget15": ("fig3", {"material.nu": 0.4995},
+                                 {"fracture.h_over_eps": 0.2, "solver.linesearch": "cp", "solver.pass_newton": 15}),
     "nu0.4995-h/5-coupled": ("fig3", {"material.nu": 0.4995},
                              {"fracture.h_over_eps": 0.2, "solver.monolithic_after": 5}),
     "nu0.4995-h/5-secant": ("fig3", {"material.nu": 0.4995},

@@ -115,3 +115,30 @@ def test_a_coupled_attempt_restores_what_it_fails_and_hands_on_what_it_solves():
     assert pf.monolithic.solve() is not None
     assert pf.elastic.solve(target) == 0
     pf.destroy()
+
+
+def test_a_small_newton_budget_after_a_z_update_reaches_the_same_states(staggered, tmp_path):
+    """`solver.pass_newton` halves a z update that the u Newton has not followed in that many
+    iterations (the last halving gets the full budget), instead of letting Newton run on to
+    `max_newton`: in the slow passes of a growing arm most such solves failed after all 50
+    (phasefield.md). With a budget of 8, which some z updates of this run exceed, the passes
+    halve more often and reach the same states."""
+    alone, history = staggered
+    capped = run_phasefield(case(pass_newton=8), tmp_path, progress=None)
+    assert capped["status"] == "ok"
+    assert (capped["parameters"]["solver"]["pass_newton"], alone["parameters"]["solver"]["pass_newton"]) == (8, None)
+    same_states(pd.read_csv(tmp_path / "history.csv"), history)
+    assert capped["stats"]["z_halvings"] >= alone["stats"]["z_halvings"] + 5, (capped["stats"], alone["stats"])
+
+
+def test_loose_u_solves_while_z_changes_much_reach_the_same_states(staggered, tmp_path):
+    """`solver.u_rtol_passes: 1e-3` solves u only to that relative |F| in the passes after one
+    that changed z by 10 tol_z or more; a step converges only on a pass with an exact u solve,
+    so it reaches the states of the exact passes (the default), with fewer u Newton
+    iterations."""
+    exact, history = staggered
+    loose = run_phasefield(case(u_rtol_passes=1e-3), tmp_path, progress=None)
+    assert loose["status"] == "ok"
+    assert (loose["parameters"]["solver"]["u_rtol_passes"], exact["parameters"]["solver"]["u_rtol_passes"]) == (1e-3, None)
+    same_states(pd.read_csv(tmp_path / "history.csv"), history)
+    assert loose["stats"]["u_newton"] < exact["stats"]["u_newton"], (loose["stats"], exact["stats"])

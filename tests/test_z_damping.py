@@ -11,6 +11,7 @@ from mpi4py import MPI
 
 from solver.errors import SolveError
 from solver.fem.phasefield import PhaseFieldSolver
+from solver.fem.staggered import StaggeredOptions
 
 
 class Elastic:
@@ -19,7 +20,7 @@ class Elastic:
     def __init__(self, pf, reach):
         self.pf, self.reach, self.attempts = pf, reach, 0
 
-    def solve(self, t):
+    def solve(self, t, rtol=None, max_it=None):
         self.attempts += 1
         if np.abs(self.pf.z.x.array - self.pf.z_u.x.array).max() > self.reach * (1 + 1e-12):
             raise SolveError("inverted", 0.0)
@@ -34,6 +35,7 @@ def solver(reach):
     pf = PhaseFieldSolver.__new__(PhaseFieldSolver)
     pf.z, pf.z_u = function([1.0, 1.0]), function([1.0, 1.0])
     pf.comm, pf.n_owned, pf.max_z_halvings = MPI.COMM_SELF, 2, 6
+    pf.options = StaggeredOptions()
     pf.stats, pf.timings, pf._damping = {"z_halvings": 0}, {"u": 0.0}, 1.0
     pf.elastic = Elastic(pf, reach)
     return pf

@@ -29,7 +29,8 @@ PHASEFIELD_DEFAULTS = {
     "solver": {"tol_z": 1e-4, "max_passes": 200, "acceleration": "anderson", "max_cutbacks": 8,
                "switch": "lagged", "max_newton": 50, "time_limit": 14400.0, "max_total_passes": None,
                "hold_broken": True, "refine_passes": 2, "monolithic_after": None, "linesearch": "l2",
-               "predictor": "none", "reuse_jacobian": True},
+               "predictor": "none", "reuse_jacobian": True, "u_rtol_passes": None,
+               "pass_newton": None},
     "output": {"fields": True, "picture": True},
 }
 KINEMATICS = ("plane-strain", "axisymmetric")
@@ -93,6 +94,10 @@ def resolve_phasefield(given):
     checks.check_number(cfg, "solver.max_total_passes", positive=True, integer=True, optional=True)
     checks.check_number(cfg, "solver.monolithic_after", positive=True, integer=True, optional=True,
                         high=100_000, why="staggered passes of a step before the coupled Newton")
+    checks.check_number(cfg, "solver.u_rtol_passes", positive=True, optional=True, high=0.1,
+                        why="relative |F| tolerance of the u Newton while z still changes by much")
+    checks.check_number(cfg, "solver.pass_newton", positive=True, integer=True, optional=True,
+                        high=1000, why="u Newton iterations after a z update before it is halved")
     checks.check_number(cfg, "solver.refine_passes", integer=True, low=0, high=5,
                         why="solves again from λ = 1, refined where the crack left the mesh")
     for key, value in (("solver.hold_broken", sv["hold_broken"]), ("solver.reuse_jacobian", sv["reuse_jacobian"]),

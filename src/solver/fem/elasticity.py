@@ -312,9 +312,20 @@ class HyperelasticSolver:
             assembly.set_state(self.x_snes, self.x)
         return self.snes.getConvergedReason(), self.snes.getIterationNumber()
 
-    def solve(self, t):
+    def solve(self, t, rtol=None, max_it=None):
         """Solve at load t starting from the last converged state; returns Newton iterations.
-        On failure the last converged state is restored and SolveError is raised."""
+        `rtol`, `max_it`: this solve's relative tolerance on |F| (the absolute and round-off
+        tests stay) and iteration budget, if looser or smaller than the solver's. On failure
+        the last converged state is restored and SolveError is raised."""
+        if rtol is not None or max_it is not None:
+            tolerances = self.snes.getTolerances()
+            r, a, s, m = tolerances
+            self.snes.setTolerances(r if rtol is None else max(rtol, r), a, s,
+                                    m if max_it is None else min(max_it, m))
+            try:
+                return self.solve(t)
+            finally:
+                self.snes.setTolerances(*tolerances)
         saved = self.x.array.copy()
         self.set_load(t)
         self.inversion.exempt = None       # the predictor checks every unmasked point

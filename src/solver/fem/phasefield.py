@@ -39,6 +39,11 @@ from .meshmetrics import connected_to, distance_to_segments, longest_edges
 
 log = logging.getLogger(__name__)
 
+#: with `u_rtol_passes`, the u of the pass after one that changed z by this many tol_z or more
+#: is solved loosely: an error of that relative size in u moves the next z by about that
+#: fraction of a change that is far from the tolerance anyway
+LOOSE_ABOVE = 10.0
+
 
 class PhaseFieldSolver:
     """Staggered u–z solver of `model` (a PhaseFieldModel) on `domain`; `solve(t)` is one load
@@ -205,7 +210,7 @@ class PhaseFieldSolver:
         self.switch.interpolate(self._switch_expr)
         return self.comm.allreduce(int(np.count_nonzero(old != self.switch.x.array)), op=MPI.SUM)
 
-    def _solve_u(self, t, accel=None):
+    def _solve_u(self, t, accel=None, rtol=None):
         """u at the current z. When a crack runs, one z update can open it further than Newton
         can follow from the last u; then the z update since the last converged u is halved (a
         convex combination, so within the bounds) and u retried, up to `max_z_halvings` times.
@@ -218,10 +223,14 @@ class PhaseFieldSolver:
         n = self.n_owned
         if self._damping < 1.0:
             self._damp_z(self._damping)
+        budget = self.options.pass_newton
+        if budget is not None and not self.comm.allreduce(
+                bool(np.any(self.z.x.array[:n] != self.z_u.x.array[:n])), op=MPI.LOR):
+            budget = None    # z as u last converged with (a new load): halving would not help
         try:
             for attempt in range(self.max_z_halvings + 1):
                 try:
-                    its = self.elastic.solve(t)
+                    its = self.elastic.solve(t, rtol, budget if attempt < self.max_z_halvings else None)
                     self.z_u.x.array[:] = self.z.x.array
                     if attempt == 0:
                         self._damping = min(1.0, 2.0 * self._damping)
@@ -255,6 +264,7 @@ class PhaseFieldSolver:
         # runs at fixed load, where every attempt fails and costs as much as passes)
         interval = self.monolithic_after
         next_try = interval
+        loose = False   # this pass's u to u_rtol_passes only: the last pass changed z by much
         for k in range(1, self.max_passes + 1):
             if self.deadline is not None and time.perf_counter() > self.deadline:
                 raise TimeLimit(f"wall-time limit reached in pass {k} of the step to λ−1 = {t:.5g}",
@@ -263,7 +273,7 @@ class PhaseFieldSolver:
                 raise PassLimit(f"{self.passes_used} staggered passes used, in pass {k} of the step to "
                                 f"λ−1 = {t:.5g}", self.current_load)
             self.passes_used += 1
-            u_its = self._solve_u(t, accel)
+            u_its = self._solve_u(t, accel, self.options.u_rtol_passes if loose else None)
             self.stats["u_newton"] += u_its
             self._hold_broken()
             z_old = self.z.x.array.copy()
@@ -279,10 +289,12 @@ class PhaseFieldSolver:
             self._attempt_extent = tuple(map(max, self._attempt_extent, self.broken_extent(parts=parts)))
             if self.on_pass is not None:
                 self.on_pass(t, self._attempt_extent, k, parts)
-            if change < self.tol_z:
+            if change < self.tol_z and not loose:
                 return k
+            loose = self.options.u_rtol_passes is not None and change >= LOOSE_ABOVE * self.tol_z
             if self.monolithic is not None and k == next_try:
                 if self._coupled_newton(t, k):
+                    loose = False
                     interval = self.monolithic_after
                     next_try = k + interval
                     if accel is not None:

@@ -23,7 +23,12 @@ class StaggeredOptions:
     more (mm) fails and is cut back (None: no limit); monolithic_after: after this many passes
     of a step without convergence, and as many passes after each success, the coupled Newton
     (`solver.fem.monolithic`) is tried from the current iterate; after a failure the wait
-    doubles (None: never)."""
+    doubles (None: never); u_rtol_passes: the u Newton's relative tolerance in the passes that
+    follow a pass which changed z by 10 tol_z or more (None: the full tolerance in every pass).
+    A step converges only on a pass whose u was solved to the full tolerance, so the fixed
+    point and its test are those of exact passes; the loose passes only get there sooner;
+    pass_newton: the u Newton iterations after a z update before that update is halved (the
+    last halving gets the full budget; None: the full budget, max_newton, every time)."""
 
     irreversibility: str = "strict"
     tol_z: float = 1e-4
@@ -36,6 +41,8 @@ class StaggeredOptions:
     hold_broken: bool = True
     max_growth: float = None
     monolithic_after: int = None
+    u_rtol_passes: float = None
+    pass_newton: int = None
 
     def __post_init__(self):
         for key, allowed in (("irreversibility", IRREVERSIBILITY), ("acceleration", ACCELERATIONS),

@@ -125,7 +125,8 @@ class PhaseFieldRun(ResolutionRules, Run):
             tol_z=sc["tol_z"], max_passes=sc["max_passes"], acceleration=sc["acceleration"],
             switch=sc["switch"], hold_broken=sc["hold_broken"], max_iterations=sc["max_newton"],
             monolithic_after=sc["monolithic_after"], linesearch=sc["linesearch"],
-            predictor=sc["predictor"], reuse_jacobian=sc["reuse_jacobian"], axisymmetric=axisymmetric)
+            predictor=sc["predictor"], reuse_jacobian=sc["reuse_jacobian"],
+            u_rtol_passes=sc["u_rtol_passes"], pass_newton=sc["pass_newton"], axisymmetric=axisymmetric)
         if sc["time_limit"] is not None:
             import time
             pf.deadline = time.perf_counter() + sc["time_limit"]
