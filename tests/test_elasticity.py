@@ -132,24 +132,27 @@ def test_newton_that_stops_improving_gives_up_early():
     s.destroy()
 
 
-@pytest.mark.parametrize("formulation", ["mixed", "p2"])
-def test_secant_line_search_falls_back_to_backtracking(formulation):
+@pytest.mark.parametrize("formulation, backtracked", [("mixed", 1), ("p2", 0)])
+def test_secant_line_search_retries_from_half_steps_then_backtracks(formulation, backtracked):
     """Compressing a nearly incompressible block to half its height in one step: the secant
     (l2) line search meets an inverted trial state (|F| = inf) and cannot step back; the solve
-    is retried once with backtracking and lands on the exact plane-strain stress (1e-8)."""
+    is retried from its start with the secant search from half steps, and where that meets an
+    inverted state too (mixed, as measured), with backtracking. Either lands on the exact
+    plane-strain stress (1e-8)."""
     mat = NeoHookean(mu=1.0, nu=0.4995)
     s = HyperelasticSolver(rectangle_domain(L=2.0, H=1.0), mat, formulation,
                            [Dirichlet("left", 0), Dirichlet("bottom", 1), Dirichlet("top", 1, per_load=1.0)],
                            linesearch="l2")
     s.solve(-0.5)
-    assert s.stats["backtrack_retries"] == 1
+    assert (s.stats["half_step_retries"], s.stats["backtrack_retries"]) == (1, backtracked)
     assert s.reaction("top", 1) == pytest.approx(2.0 * uniaxial_plane_strain_stress(mat, 0.5), rel=1e-8)
     from petsc4py import PETSc
     # the defaults are not left in PETSc's global options (they would become the next
     # solver's "given" options)
     assert not PETSc.Options().hasName("hyper_snes_linesearch_type")
+    assert not PETSc.Options().hasName("hyper_snes_linesearch_damping")
     s.solve(0.1)                  # a plain step needs no retry
-    assert s.stats["backtrack_retries"] == 1
+    assert (s.stats["half_step_retries"], s.stats["backtrack_retries"]) == (1, backtracked)
     # (converged to atol·|F| of the first, large step: 1e-6)
     assert s.reaction("top", 1) == pytest.approx(2.0 * uniaxial_plane_strain_stress(mat, 1.1), rel=1e-6)
     s.destroy()

@@ -61,6 +61,14 @@ STALL_ITERATIONS = 10   # Newton gives up after this many iterations without a n
 # one sample of the rounding of the state, while assembling F rounds every quadrature term as
 # well (the stagnation level measured near a tip at large stretch lay 0.1–3 times the sample)
 FLOOR_FACTOR = 10.0
+#: line searches a solve is retried with, from its start and in turn, after its own line search
+#: met an inverted trial state (|F| = inf), which neither the secant (l2) nor the critical-point
+#: (cp) search can step back from: (type, damping = first trial step, stats key). First the
+#: secant search from half steps; backtracking on |F| last, since |F| is a poor merit function
+#: near a crack tip at ν → 1/2 (the full step that reduces the error often raises |F|): it took
+#: steps of about 0.01 and half of all u Newton iterations in the Fig. 3(a) run at h = ε/5 with cp
+#: (docs/robustness.md)
+INVERTED_RETRIES = (("l2", 0.5, "half_step_retries"), ("bt", 1.0, "backtrack_retries"))
 
 
 class HyperelasticSolver:
@@ -176,10 +184,11 @@ class HyperelasticSolver:
         self._prefix = petsc_prefix
         # the line search the options gave (the user's, else `linesearch`)
         self.linesearch = PETSc.Options().getString(petsc_prefix + "snes_linesearch_type", linesearch)
-        # steps whose |F| ended at the round-off floor, solves retried with backtracking
-        # and solves that started from a state inverted at unmasked points
-        self.stats = {"floor_accepts": 0, "backtrack_retries": 0, "inverted_starts": 0,
-                      "jacobians": 0}
+        self._damping = PETSc.Options().getReal(petsc_prefix + "snes_linesearch_damping", 1.0)
+        # steps whose |F| ended at the round-off floor, solves retried after an inverted trial
+        # state (INVERTED_RETRIES) and solves that started from a state inverted at unmasked points
+        self.stats = {"floor_accepts": 0, "half_step_retries": 0, "backtrack_retries": 0,
+                      "inverted_starts": 0, "jacobians": 0}
         self._refresh = True     # the next Newton iteration assembles and factors K afresh
         self._f_last = None      # |F| of the last iterate (the contraction of the reused K)
         self.floor_factor = float(floor_factor)      # 0: the round-off floor is not accepted
@@ -300,9 +309,11 @@ class HyperelasticSolver:
                 self.x.array[:] = x1
         self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
 
-    def _set_linesearch(self, kind):
-        # through the options database: petsc4py 3.18 has no SNES.getLineSearch
-        assembly.set_options(self.snes, self._prefix, {"snes_linesearch_type": kind})
+    def _set_linesearch(self, kind, damping):
+        # through the options database: petsc4py 3.18 has no SNES.getLineSearch (the damping
+        # is kept by the line search object across type changes, so it is always set)
+        assembly.set_options(self.snes, self._prefix, {"snes_linesearch_type": kind,
+                                                       "snes_linesearch_damping": damping})
 
     def _newton(self):
         """Newton from the current state; returns (converged reason, iterations)."""
@@ -335,19 +346,19 @@ class HyperelasticSolver:
         start = self.x.array.copy()
         t0 = time.perf_counter()
         reason, its = self._newton()
-        if reason == PETSc.SNES.ConvergedReason.DIVERGED_FNORM_NAN and self.linesearch != "bt":
-            # the secant (l2) line search cannot step back from an inverted trial state (its
-            # |F| is infinite); backtracking can: retry this solve with it
+        for kind, damping, key in INVERTED_RETRIES if self.linesearch != "bt" else ():
+            if reason != PETSc.SNES.ConvergedReason.DIVERGED_FNORM_NAN:
+                break
             self.x.array[:] = start
             self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
-            self._set_linesearch("bt")
+            self._set_linesearch(kind, damping)
             self._refresh = True
             try:
                 reason, extra = self._newton()
                 its += extra
             finally:
-                self._set_linesearch(self.linesearch)
-            self.stats["backtrack_retries"] += 1
+                self._set_linesearch(self.linesearch, self._damping)
+            self.stats[key] += 1
         self.timings["solve"] += time.perf_counter() - t0
         # the residual at the returned state was evaluated last, with its min det F
         min_J = self._min_J
