@@ -310,8 +310,8 @@ class HyperelasticSolver:
         self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
 
     def _set_linesearch(self, kind, damping):
-        # through the options database: petsc4py 3.18 has no SNES.getLineSearch (the damping
-        # is kept by the line search object across type changes, so it is always set)
+        # through the options database: petsc4py 3.18 has no SNES.getLineSearch; the damping
+        # is set with every switch, so that a retry's damping does not stay for the next solve
         assembly.set_options(self.snes, self._prefix, {"snes_linesearch_type": kind,
                                                        "snes_linesearch_damping": damping})
 
