@@ -138,13 +138,19 @@ def test_secant_line_search_retries_from_half_steps_then_backtracks(formulation,
     (l2) line search meets an inverted trial state (|F| = inf) and cannot step back; the solve
     is retried from its start with the secant search from half steps, and where that meets an
     inverted state too (mixed, as measured), with backtracking. Either lands on the exact
-    plane-strain stress (1e-8)."""
+    plane-strain stress (1e-8). Solved again from the same start at the same load, a half-step
+    retry that met an inverted state is not tried again; after a solve at another load, it is."""
     mat = NeoHookean(mu=1.0, nu=0.4995)
     s = HyperelasticSolver(rectangle_domain(L=2.0, H=1.0), mat, formulation,
                            [Dirichlet("left", 0), Dirichlet("bottom", 1), Dirichlet("top", 1, per_load=1.0)],
                            linesearch="l2")
+    start = s.save()
     s.solve(-0.5)
     assert (s.stats["half_step_retries"], s.stats["backtrack_retries"]) == (1, backtracked)
+    assert s.reaction("top", 1) == pytest.approx(2.0 * uniaxial_plane_strain_stress(mat, 0.5), rel=1e-8)
+    s.rollback(start)
+    s.solve(-0.5)
+    assert (s.stats["half_step_retries"], s.stats["backtrack_retries"]) == (2 - backtracked, 2 * backtracked)
     assert s.reaction("top", 1) == pytest.approx(2.0 * uniaxial_plane_strain_stress(mat, 0.5), rel=1e-8)
     from petsc4py import PETSc
     # the defaults are not left in PETSc's global options (they would become the next
@@ -152,9 +158,12 @@ def test_secant_line_search_retries_from_half_steps_then_backtracks(formulation,
     assert not PETSc.Options().hasName("hyper_snes_linesearch_type")
     assert not PETSc.Options().hasName("hyper_snes_linesearch_damping")
     s.solve(0.1)                  # a plain step needs no retry
-    assert (s.stats["half_step_retries"], s.stats["backtrack_retries"]) == (1, backtracked)
+    assert (s.stats["half_step_retries"], s.stats["backtrack_retries"]) == (2 - backtracked, 2 * backtracked)
     # (converged to atol·|F| of the first, large step: 1e-6)
     assert s.reaction("top", 1) == pytest.approx(2.0 * uniaxial_plane_strain_stress(mat, 1.1), rel=1e-6)
+    s.rollback(start)             # at another load than the last, the half steps are tried again
+    s.solve(-0.5)
+    assert (s.stats["half_step_retries"], s.stats["backtrack_retries"]) == (3 - backtracked, 3 * backtracked)
     s.destroy()
 
 

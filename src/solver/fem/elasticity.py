@@ -67,7 +67,9 @@ FLOOR_FACTOR = 10.0
 #: secant search from half steps; backtracking on |F| last, since |F| is a poor merit function
 #: near a crack tip at ν → 1/2 (the full step that reduces the error often raises |F|): it took
 #: steps of about 0.01 and half of all u Newton iterations in the Fig. 3(a) run at h = ε/5 with cp
-#: (docs/robustness.md)
+#: (docs/robustness.md). A retry other than the last that met an inverted state too is skipped
+#: in the later solves at the same load: there it met one again in nearly every solve of the
+#: Fig. 2(c) vertical-only run with η = 3e-3 (333 of 336)
 INVERTED_RETRIES = (("l2", 0.5, "half_step_retries"), ("bt", 1.0, "backtrack_retries"))
 
 
@@ -189,6 +191,7 @@ class HyperelasticSolver:
         # state (INVERTED_RETRIES) and solves that started from a state inverted at unmasked points
         self.stats = {"floor_accepts": 0, "half_step_retries": 0, "backtrack_retries": 0,
                       "inverted_starts": 0, "jacobians": 0}
+        self._failed_retries = (None, set())   # (load, retries that met an inverted state there)
         self._refresh = True     # the next Newton iteration assembles and factors K afresh
         self._f_last = None      # |F| of the last iterate (the contraction of the reused K)
         self.floor_factor = float(floor_factor)      # 0: the round-off floor is not accepted
@@ -346,9 +349,14 @@ class HyperelasticSolver:
         start = self.x.array.copy()
         t0 = time.perf_counter()
         reason, its = self._newton()
+        if self._failed_retries[0] != t:
+            self._failed_retries = (t, set())
+        failed = self._failed_retries[1]
         for kind, damping, key in INVERTED_RETRIES if self.linesearch != "bt" else ():
             if reason != PETSc.SNES.ConvergedReason.DIVERGED_FNORM_NAN:
                 break
+            if key in failed:
+                continue
             self.x.array[:] = start
             self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
             self._set_linesearch(kind, damping)
@@ -359,6 +367,8 @@ class HyperelasticSolver:
             finally:
                 self._set_linesearch(self.linesearch, self._damping)
             self.stats[key] += 1
+            if reason == PETSc.SNES.ConvergedReason.DIVERGED_FNORM_NAN and key != INVERTED_RETRIES[-1][2]:
+                failed.add(key)
         self.timings["solve"] += time.perf_counter() - t0
         # the residual at the returned state was evaluated last, with its min det F
         min_J = self._min_J
