@@ -74,10 +74,15 @@ def test_pass_budget_ends_the_run_at_the_same_step_however_busy_the_machine(tmp_
     assert cut.force.to_numpy() == pytest.approx(full.force[:2].to_numpy(), rel=1e-12)
 
 
-def _kill_and_rerun(case, tmp_path, condition, within, after_kill=lambda: True):
-    """Run `solver phasefield` on `case` into tmp_path/killed, SIGKILL it as soon as
-    `condition()` holds (polled every 0.05 s, for at most `within` seconds), check
-    `after_kill()`, and run the same command again; returns that second run's result."""
+MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1", "OMPI_MCA_btl": "^tcp"}
+
+
+def _kill_and_rerun(case, tmp_path, condition, within, after_kill=lambda: True, launcher=(), relauncher=None):
+    """Run `solver phasefield` on `case` into tmp_path/killed (under `launcher`, e.g.
+    mpirun -n 2), SIGKILL every process of it as soon as `condition()` holds (polled every
+    0.05 s, for at most `within` seconds), as a node loss or a scheduler does, check
+    `after_kill()`, and run the same command again (under `relauncher` if given); returns that
+    second run's result."""
     import os
     import signal
     import subprocess
@@ -88,19 +93,38 @@ def _kill_and_rerun(case, tmp_path, condition, within, after_kill=lambda: True):
 
     cfg = tmp_path / "case.yaml"
     cfg.write_text(yaml.safe_dump(case))
-    cmd = [sys.executable, "-m", "solver", "phasefield", "--config", str(cfg), "--quiet",
+    cmd = [*launcher, sys.executable, "-m", "solver", "phasefield", "--config", str(cfg), "--quiet",
            "--out", str(tmp_path / "killed")]
-    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
+    env = {**os.environ, **MPI_ENV, "OPENBLAS_NUM_THREADS": "1"}
+    def processes():
+        return [int(p) for p in subprocess.run(["pgrep", "-f", str(cfg)], capture_output=True,
+                                               text=True).stdout.split()]
+
+    def kill_all():
+        # mpirun's ranks are not in its process group: each of them by its command line
+        for pid in [proc.pid, *processes()]:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+
     proc = subprocess.Popen(cmd, env=env)
     deadline = time.time() + within
     while time.time() < deadline and proc.poll() is None:
         if condition():
-            proc.send_signal(signal.SIGKILL)
+            kill_all()
             break
         time.sleep(0.05)
     proc.wait()
     assert proc.returncode == -signal.SIGKILL, "the run ended before it could be killed"
+    for _ in range(50):
+        if not processes():
+            break
+        time.sleep(0.1)
+    assert not processes(), "processes of the killed run are still running"
     assert after_kill(), "the killed run left a half-written result"
+    if relauncher is not None:
+        cmd = [*relauncher, *cmd[len(launcher):]]
     return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=3 * within)
 
 
@@ -123,6 +147,64 @@ def test_killed_run_resumes_from_its_checkpoint(tmp_path):
     assert list(b.stretch) == pytest.approx(list(a.stretch))
     assert b.force.values == pytest.approx(a.force.values, rel=1e-4)
     assert b.min_z.values == pytest.approx(a.min_z.values, abs=1e-3)
+
+
+@pytest.mark.mpi
+@pytest.mark.parametrize("first, then", [(2, 2), (1, 2)], ids=["2-then-2", "1-then-2"])
+def test_a_run_killed_resumes_on_two_ranks(first, then, tmp_path):
+    """Every process SIGKILLed after two completed steps (of mpirun -n 2, or of a serial run),
+    the same command again under mpirun -n 2: the run resumes from its checkpoint, whose arrays
+    each rank takes up by the dofs' partition-independent keys (the partitioner does not give
+    the same partition twice), and ends with the history of an uninterrupted serial run (to
+    the staggered tolerance, as on one rank)."""
+    case = {**SHORT, "material": {"nu": 0.4995},
+            "stretches": {"values": [1.004, 1.008, 1.012, 1.014, 1.016]}}
+    ckpt = tmp_path / ".killed.checkpoint"
+    mpirun = ("mpirun", "-n", "2")
+    res = _kill_and_rerun(case, tmp_path, lambda: sorted(ckpt.glob("step-*[0-9]")) >= [ckpt / "step-000002"],
+                          within=300, after_kill=lambda: not (tmp_path / "killed").exists(),
+                          launcher=mpirun if first == 2 else (), relauncher=mpirun)
+    assert res.returncode == 0, res.stderr[-2000:]
+    side = json.loads((tmp_path / "killed" / "phasefield.json").read_text())
+    assert side["resumed_from"] is not None and side["resumed_from"] >= 1.008
+    assert side["mesh"]["n_ranks"] == then
+    assert not ckpt.exists()
+    assert run_phasefield(case, tmp_path / "ref", progress=None)["status"] == "ok"
+    a = pd.read_csv(tmp_path / "ref" / "history.csv")
+    b = pd.read_csv(tmp_path / "killed" / "history.csv")
+    assert list(b.stretch) == pytest.approx(list(a.stretch))
+    assert b.force.values == pytest.approx(a.force.values, rel=1e-4)
+    assert b.min_z.values == pytest.approx(a.min_z.values, abs=1e-3)
+
+
+def test_a_checkpoint_of_another_mesh_is_refused_and_kept(tmp_path):
+    """A checkpoint whose dof keys name no dof of the run's mesh (here: the saved keys negated):
+    exit 2 with one message naming --out and what is missing, the checkpoint left in place, no
+    result written."""
+    import dolfinx
+
+    case = {**SHORT, "stretches": {"values": [1.004, 1.008, 1.012, 1.016]},
+            "output": {"fields": False, "picture": False}}
+    ckpt = tmp_path / ".killed.checkpoint"
+
+    def foreign():
+        step = sorted(ckpt.glob("step-*[0-9]"))[-1]
+        with np.load(step / "rank0.npz") as data:
+            arrays = {k: data[k] for k in data.files}
+        arrays["keys_w"] = -1 - arrays["keys_w"]
+        np.savez(step / "rank0.npz", **arrays)
+        return not (tmp_path / "killed").exists()
+
+    res = _kill_and_rerun(case, tmp_path, lambda: sorted(ckpt.glob("step-*[0-9]")) >= [ckpt / "step-000001"],
+                          within=300, after_kill=foreign)
+    assert res.returncode == 2, res.stderr[-2000:]
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1, lines
+    assert lines[0].startswith(f"solver: error: invalid --out = '{tmp_path / 'killed'}': its checkpoint "
+                               f"{ckpt} does not fit this run's mesh (dof key "), lines[0]
+    assert (f"of w is in no saved part; written with dolfinx {dolfinx.__version__}, read with dolfinx "
+            f"{dolfinx.__version__}); move the checkpoint away to start from λ = 1") in lines[0], lines[0]
+    assert not (tmp_path / "killed").exists() and sorted(ckpt.glob("step-*[0-9]"))
 
 
 @pytest.mark.mpi

@@ -178,8 +178,8 @@ def test_checkpoint_is_one_unit_a_kill_leaves_the_previous_step(tmp_path, monkey
     with pytest.raises(KeyboardInterrupt):
         ck.save([{"stretch": 1.01}, {"stretch": 1.02}], 0.02, z=np.full(3, 0.5))
     monkeypatch.setattr(Path, "rename", real)
-    rows, load, arrays = Checkpoint(out, {"case": 1}).load()
-    assert rows == [{"stretch": 1.01}] and load == 0.01 and np.all(arrays["z"] == 0.9)
+    rows, load, parts = Checkpoint(out, {"case": 1}).load()
+    assert rows == [{"stretch": 1.01}] and load == 0.01 and np.all(parts[0]["z"] == 0.9)
     again = Checkpoint(out, {"case": 1})      # the next save clears the partial step
     again.save([{"stretch": 1.01}, {"stretch": 1.02}], 0.02, z=np.full(3, 0.5))
     assert [p.name for p in again.dir.iterdir()] == ["step-000003"]      # one complete step, no partial
@@ -198,7 +198,7 @@ def test_kept_states_live_while_a_saved_step_names_them(tmp_path, monkeypatch):
     ck = Checkpoint(tmp_path / "run", {"case": 1})
     ck.save_kept(2, z=np.full(3, 0.8))
     ck.save([{"stretch": 1.01}], 0.01, keep=[2], z=np.full(3, 0.7))
-    assert np.all(Checkpoint(tmp_path / "run", {"case": 1}).load_kept(2)["z"] == 0.8)
+    assert np.all(Checkpoint(tmp_path / "run", {"case": 1}).load_kept(2)[0]["z"] == 0.8)
     real = Path.rename
     monkeypatch.setattr(Path, "rename", lambda self, target: (_ for _ in ()).throw(KeyboardInterrupt()))
     with pytest.raises(KeyboardInterrupt):
@@ -212,6 +212,20 @@ def test_kept_states_live_while_a_saved_step_names_them(tmp_path, monkeypatch):
     assert sorted(p.name for p in ck.dir.iterdir()) == ["kept-000005", "step-000003"]
     ck.discard_steps()
     assert list(ck.dir.iterdir()) == []
+
+
+def test_saved_arrays_are_taken_up_by_their_dof_keys_on_another_partition():
+    """Two ranks saved their dofs (owned and ghost, so one dof twice); a rank of another
+    partition takes the values of its own dofs, in its own order, by their keys; a dof that no
+    part holds is named."""
+    from solver.fem.dofkeys import localize
+
+    parts = [{"keys_z": np.array([7, 3, 5]), "z": np.array([0.7, 0.3, 0.5])},
+             {"keys_z": np.array([5, 11, 2]), "z": np.array([0.5, 1.1, 0.2])}]
+    mine = np.array([2, 5, 11, 7])
+    assert localize(parts, "keys_z", "z", mine) == pytest.approx([0.2, 0.5, 1.1, 0.7], abs=0)
+    with pytest.raises(KeyError, match="dof key 4 of z is in no saved part"):
+        localize(parts, "keys_z", "z", np.array([2, 4]))
 
 
 def test_only_complete_results_that_mismatch_are_reported_and_none_is_removed(tmp_path):

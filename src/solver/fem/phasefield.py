@@ -30,7 +30,7 @@ from ..errors import Limit, PassLimit, SolveError, TimeLimit
 from ..physics.fracture import BROKEN
 from ..physics.materials import bulk_degradation
 from ..physics.nucleation import nominal_stresses
-from . import assembly, loading, transfer
+from . import assembly, dofkeys, loading, transfer
 from . import compat as C
 from .anderson import Anderson
 from .elasticity import HyperelasticSolver
@@ -145,6 +145,7 @@ class PhaseFieldSolver:
             self._residual, self.b, self._jacobian, self.A)
         self.snes.setTolerances(rtol=1e-9, atol=1e-10, max_it=50)
         self.coords = self.Vz.tabulate_dof_coordinates()[:, :2]
+        self._keys = None
         self.n_owned = self.Vz.dofmap.index_map.size_local
         # the owned cells' z dofs (P1: their vertices) and longest edges, mm: is a broken
         # zone on a mesh that resolves ε?
@@ -395,9 +396,44 @@ class PhaseFieldSolver:
         el = self.elastic
         return {"w": el.x.array.copy(), "z": self.z.x.array.copy(), "z_step": self.z_step.copy(),
                 "r0": np.array(el._r0 if el._r0 is not None else np.nan),
-                "passes_used": np.array(self.passes_used)}
+                "passes_used": np.array(self.passes_used),
+                **dict(zip(("keys_w", "keys_z"), self.dof_keys()))}
 
-    def restore(self, load, w, z, z_step, r0, passes_used=0):
+    def dof_keys(self):
+        """(keys of the w dofs that `state()` saves, keys of the z dofs): int64 names of the
+        dofs that do not depend on the partition (`solver.fem.dofkeys`)."""
+        if self._keys is None:
+            el = self.elastic
+            self._keys = (dofkeys.state_keys(el.W, el.formulation == "mixed", len(el.x.array)),
+                          dofkeys.state_keys(self.Vz, False, len(self.z.x.array)))
+        return self._keys
+
+    #: the arrays of a saved state (and of what a run saves beside it) over the w or the z dofs
+    W_ARRAYS, Z_ARRAYS = ("w",), ("z", "z_step", "damaged_at")
+
+    def localize(self, parts):
+        """This rank's `state()` arrays from `parts`, the arrays saved by every rank of a run on
+        this mesh, on any partition (a dict per rank). Raises KeyError if a dof of this rank is
+        in none of them (another mesh), ValueError if they carry no keys and are not this rank's
+        own (saved before the keys were)."""
+        keys_w, keys_z = self.dof_keys()
+        if any("keys_z" not in p for p in parts):
+            own = parts[self.comm.rank] if len(parts) == self.comm.size else None
+            if own is None or len(own["w"]) != len(keys_w) or len(own["z"]) != len(keys_z):
+                raise ValueError("it was saved without dof keys, on another partition")
+            return dict(own)
+        out = {"keys_w": keys_w, "keys_z": keys_z}
+        for name, value in parts[0].items():
+            if name in self.W_ARRAYS:
+                out[name] = dofkeys.localize(parts, "keys_w", name, keys_w)
+            elif name in self.Z_ARRAYS:
+                out[name] = dofkeys.localize(parts, "keys_z", name, keys_z)
+            elif not name.startswith("keys_"):
+                out[name] = value          # the same on every rank
+        return out
+
+    def restore(self, load, w, z, z_step, r0, passes_used=0, keys_w=None, keys_z=None):
+        """Take up a `state()` of this rank saved at `load` (`localize` for a saved one)."""
         el = self.elastic
         el.rollback((w, [(load, w.copy())], load))
         el._r0 = None if np.isnan(r0) else float(r0)

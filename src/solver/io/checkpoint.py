@@ -1,10 +1,12 @@
 """Checkpoint/restart of a load-stepped run: after every completed load step the state is
-saved beside the result directory; a run started again with the same parameters on the same
-number of ranks resumes from the last completed step.
+saved beside the result directory; a run started again with the same parameters resumes from
+the last completed step. Each rank saves its own arrays with the partition-independent keys of
+their dofs (`solver.fem.dofkeys`), and a resumed run reads them all and takes its own dofs, so
+it may run on another partition (the partitioner does not repeat itself) or rank count.
 
 Layout of `.<out_dir name>.checkpoint/`: `mesh.msh` (the mesh the run uses) and one folder per
-saved step, `step-000012/`, holding `state.json` (parameter hash, ranks, completed rows, load)
-and one `rank<r>.npz` per rank (the local arrays). A step is written into
+saved step, `step-000012/`, holding `state.json` (parameter hash, ranks, dolfinx version,
+completed rows, load) and one `rank<r>.npz` per rank (the local arrays). A step is written into
 `step-000012.partial/` and renamed when every file is in it, so a checkpoint is one unit: a
 kill at any moment leaves the previous complete step (the newest complete one is loaded, the
 older and partial ones are removed at the next save). Earlier states that the run may need
@@ -30,6 +32,11 @@ _KEPT = re.compile(r"^kept-(\d{6})(\.partial)?$")
 _LEGACY = re.compile(r"^(state(\.tmp)?\.json|rank\d+(\.tmp)?\.npz)$")
 
 
+def _dolfinx_version():
+    import dolfinx
+    return dolfinx.__version__
+
+
 def parameter_hash(cfg):
     return hashlib.sha256(json.dumps(cfg, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
@@ -52,6 +59,8 @@ class Checkpoint:
             raise InputError("--out", str(out_dir), error)
         self.n = comm.bcast(max(self._steps(complete=False), default=0), root=0)
         self.meta = {}          # what the run saved beside the rows (save's `meta`), once loaded
+        self.writer = None      # the dolfinx version that wrote the loaded step
+        self.ranks = None       # the ranks of the run that wrote it
 
     @staticmethod
     def _ours(p):
@@ -72,25 +81,34 @@ class Checkpoint:
         return self.dir / (f"step-{n:06d}" + (".partial" if partial else ""))
 
     def load(self):
-        """(rows, load, arrays) of the last completed step, or None if there is no matching
-        checkpoint (other parameters or rank count: it is discarded)."""
+        """(rows, load, parts) of the last completed step, or None if there is no matching
+        checkpoint (other parameters: it is discarded). `parts`: the arrays saved by each rank
+        of the run that wrote it, a list of dicts, on every rank (the run takes its own dofs
+        from them, on any partition and rank count)."""
         state, n = None, None
         for k in reversed(self._steps()):
             try:
                 s = json.loads((self._step_dir(k) / "state.json").read_text())
             except (OSError, ValueError):
                 continue
-            if s.get("key") == self.key and s.get("ranks") == self.comm.size:
+            if s.get("key") == self.key:
                 state, n = s, k
             break
         state, n = self.comm.bcast((state, n), root=0)
         if state is None:
             return None
-        arrays = self._read_arrays(self._step_dir(n))
-        if arrays is None:
+        self.ranks = state.get("ranks")
+        parts = self._read_arrays(self._step_dir(n))
+        if parts is None:
             return None
         self.meta = state.get("meta") or {}
-        return state["rows"], state["load"], arrays
+        self.writer = state.get("dolfinx")
+        return state["rows"], state["load"], parts
+
+    def describe_writer(self):
+        """Which dolfinx wrote the loaded step and which one reads it, in words."""
+        wrote = f"dolfinx {self.writer}" if self.writer else "a dolfinx it did not record"
+        return f"written with {wrote}, read with dolfinx {_dolfinx_version()}"
 
     def save(self, rows, load, meta=None, keep=(), **arrays):
         """Save the completed step (collective): every rank's arrays, the rows and `meta` (a
@@ -101,8 +119,8 @@ class Checkpoint:
         self._write_arrays(part, arrays)
         if self.comm.rank == 0:
             (part / "state.json").write_text(json.dumps(
-                {"key": self.key, "ranks": self.comm.size, "load": load, "rows": rows,
-                 "meta": meta or {}}, default=float))
+                {"key": self.key, "ranks": self.comm.size, "dolfinx": _dolfinx_version(), "load": load,
+                 "rows": rows, "meta": meta or {}}, default=float))
             part.rename(self._step_dir(self.n))
             self._delete_steps(before=self.n, keep=keep)   # older steps, unused kept states
         self.comm.barrier()
@@ -123,7 +141,8 @@ class Checkpoint:
         self.comm.barrier()
 
     def load_kept(self, k):
-        """This rank's arrays of the kept state k, or None if they cannot be read (collective)."""
+        """The arrays of the kept state k, one dict per rank that wrote them (as `load`), or
+        None if they cannot be read (collective)."""
         return self._read_arrays(self._kept_dir(k))
 
     def _write_arrays(self, folder, arrays):
@@ -135,14 +154,20 @@ class Checkpoint:
         self.comm.barrier()
 
     def _read_arrays(self, folder):
-        """This rank's arrays in `folder`, or None on every rank if any rank cannot read its
-        own (collective)."""
+        """The arrays of every rank that wrote `folder` (rank0.npz, rank1.npz, ... as many as
+        the step's state.json says, else as many as there are), or None on every rank if any
+        rank cannot read them all (collective)."""
+        n = self.ranks or sum(1 for p in folder.glob("rank*.npz"))
         try:
-            with np.load(folder / f"rank{self.comm.rank}.npz") as data:
-                arrays = {name: data[name] for name in data.files}
+            if not n:
+                raise OSError(f"{folder}: no arrays")
+            parts = []
+            for r in range(n):
+                with np.load(folder / f"rank{r}.npz") as data:
+                    parts.append({name: data[name] for name in data.files})
         except (OSError, ValueError):
-            arrays = None
-        return arrays if self.comm.allreduce(arrays is not None, op=MPI.LAND) else None
+            parts = None
+        return parts if self.comm.allreduce(parts is not None, op=MPI.LAND) else None
 
     def _delete_steps(self, before=None, keep=()):
         """Rank 0: remove the step folders (those numbered below `before` and the partial ones,

@@ -81,7 +81,7 @@ class PhaseFieldRun(ResolutionRules, Run):
     kind, table, sidecar_name = "phasefield", "history.csv", "phasefield.json"
 
     def prepare(self, out_dir):
-        self.columns = COLUMNS
+        self.columns, self.out_dir = COLUMNS, out_dir
         self.ckpt = Checkpoint(out_dir, self.cfg, self.comm)
         self.resumed = self.ckpt.load()
         # stays when a refinement starts the solver again (which clears self.resumed)
@@ -134,7 +134,10 @@ class PhaseFieldRun(ResolutionRules, Run):
         if cfg["stop"]["arm_growth"] is not None:
             pf.on_pass = self._stop_if_running
         if self.resumed is not None:
-            self.rows, load, arrays = self.resumed
+            self.rows, load, parts = self.resumed
+            arrays = self.take_up(parts)
+            self.resumed = (self.rows, load, arrays)
+            self._saved_damage = (arrays.pop("damaged_at", None), self._saved_damage[1])
             pf.restore(load, **arrays)
         a = 0.0 if cfg["geometry"]["crack"] == "none" else cfg["geometry"]["a"]
         self.crack_a = (a, a)
@@ -148,6 +151,21 @@ class PhaseFieldRun(ResolutionRules, Run):
             ex0, ey0 = pf.broken_extent(z=band)
             g0 = cfg["geometry"]["crack"]
             self.crack_a = (ex0 if g0 != "vertical" else 0.0, ey0 if g0 != "horizontal" else 0.0)
+
+    def take_up(self, parts):
+        """This rank's arrays of a checkpoint's `parts` (all ranks agree on whether they can);
+        InputError naming --out if they are not of this run's mesh."""
+        try:
+            arrays, why = self.pf.localize(parts), None
+        except (KeyError, ValueError) as err:
+            arrays, why = None, str(err).strip("'\"")
+        why = self.comm.allgather(why)
+        if any(why):
+            raise InputError("--out", str(self.out_dir), (
+                f"its checkpoint {self.ckpt.dir} does not fit this run's mesh "
+                f"({next(w for w in why if w)}; {self.ckpt.describe_writer()}); move the "
+                f"checkpoint away to start from λ = 1"))
+        return arrays
 
     def _record(self, t, st, progress):
         pf, fr = self.pf, self.cfg["fracture"]

@@ -74,10 +74,9 @@ class ResolutionRules:
 
     def restore_state(self, meta):
         """Take up what a checkpoint's `meta` saved (resume_state): the refinement, the crack
-        nucleated away from the pre-crack, the kept states (and, from the loaded arrays of
-        `self.resumed`, the first damage of the coarse vertices)."""
-        arrays = self.resumed[2] if self.resumed is not None else {}
-        self._saved_damage = (arrays.pop("damaged_at", None), meta.get("kept", {}))
+        nucleated away from the pre-crack, the kept states (the first damage of the coarse
+        vertices comes with the loaded arrays, once the solver can take them up)."""
+        self._saved_damage = (None, meta.get("kept", {}))   # the damage: taken up in setup
         self.refinements = list(meta.get("refinements", []))
         self.added = tuple(map(tuple, meta.get("added", [])))
         self.geometry = dataclasses.replace(self.geometry,
@@ -107,7 +106,10 @@ class ResolutionRules:
         checkpoint saved them; without them, its damage counts as begun at the start.
         Collective."""
         damaged_at, kept = self._saved_damage
-        states = {int(k): (load, self.ckpt.load_kept(int(k))) for k, load in kept.items()}
+        states = {}
+        for k, load in kept.items():
+            parts = self.ckpt.load_kept(int(k))
+            states[int(k)] = (load, None if parts is None else self.take_up(parts))
         if damaged_at is None or any(s is None for _, s in states.values()):
             return self._track_damage(resumed=True)
         self._coarse = self.pf.coarse_vertices(self.cfg["fracture"]["eps"] / 2.0)
