@@ -4,8 +4,10 @@ h = ε/3, bulk term degraded in tension only) loaded to λ = 1.1 in 40 steps wit
 stop, up to 4 000 staggered passes per step. The horizontal crack's mesh is refined along the
 whole mid-plane, along which it runs; the vertical crack's along its growth paths, and the run
 refines where its crack goes (on the mesh refined along the whole mid-plane its u solve fails
-at λ = 1.0426). Each run is `solver phasefield` on the case below; they take hours on this
+at λ = 1.0426). Each run is `solver phasefield` on the case below; under load control they take hours on this
 machine because a crack that runs at fixed λ is followed about one element per three passes.
+With `--damage-control MM` a load step that needs more than 30 passes is undone and the run
+goes on in path steps of that damage (solver.damage_control), in which λ may fall.
 
 Writes benchmarks/results/fig2_to_failure.csv (both histories: stretch, force, dissipated and
 elastic energy, arm growths, passes, with the run's status and reason in every row) and
@@ -13,6 +15,7 @@ fig2_to_failure.png (force and dissipated energy against λ).
 
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/fig2_to_failure.py --out DIR   # runs both, in parallel
     .venv/bin/python benchmarks/fig2_to_failure.py --out DIR --collect                  # only tabulate DIR
+    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/fig2_to_failure.py --out DIR --damage-control 0.05
 
 With `--only horizontal` (or vertical) only that crack is run or tabulated; the other crack's
 rows of the CSV are kept as they are.
@@ -35,22 +38,25 @@ CRACKS = ("horizontal", "vertical")
 REFINE = {"horizontal": [[0.0, 0.0, 5.0, 0.0]], "vertical": None}
 
 
-def case(crack):
+def case(crack, damage_control=None):
+    solver = {"time_limit": None, "max_passes": 4000, "max_total_passes": 40000}
+    if damage_control:
+        solver.update(damage_control=damage_control, max_passes=400, max_path_steps=1000)
     return {"geometry": {"D": 10.0, "H": 1.0, "crack": crack, "a": 0.1, "refine": REFINE[crack]},
             "material": {"law": "neo-hookean", "mu": 1.0, "nu": 0.4995},
             "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "eps": 0.02, "h_over_eps": 0.33,
                          "volumetric": "tension"},
             "stretches": {"stop": 1.1, "num": 40},
-            "solver": {"time_limit": None, "max_passes": 4000, "max_total_passes": 40000},
+            "solver": solver,
             "output": {"fields": False, "picture": True}}
 
 
-def run(out, cracks):
+def run(out, cracks, damage_control=None):
     out.mkdir(parents=True, exist_ok=True)
     procs = []
     for crack in cracks:
         cfg = out / f"{crack}.yaml"
-        cfg.write_text(yaml.safe_dump(case(crack)))
+        cfg.write_text(yaml.safe_dump(case(crack, damage_control)))
         env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
         with open(out / f"{crack}.log", "w") as log:
             procs.append(subprocess.Popen([sys.executable, "-m", "solver", "phasefield", "--config", str(cfg),
@@ -103,19 +109,23 @@ def main():
     ap.add_argument("--collect", action="store_true", help="only tabulate and draw the runs in --out")
     ap.add_argument("--only", nargs="+", choices=CRACKS, default=list(CRACKS),
                     help="run (or tabulate) only these cracks; the CSV keeps the other's rows")
+    ap.add_argument("--damage-control", type=float, default=None, metavar="MM",
+                    help="go on under damage control (solver.damage_control, e.g. 0.05 mm) once a "
+                         "load step needs more than 30 passes; results as fig2_to_failure_damage.*")
     args = ap.parse_args()
     if not args.collect:
-        run(args.out, args.only)
+        run(args.out, args.only, args.damage_control)
     keep = ["crack", "stretch", "force", "elastic_energy", "dissipated_energy", "growth_H", "growth_V",
             "passes", "status", "reason"]
     res = ROOT / "benchmarks" / "results"
     df = collect(args.out, args.only)[keep]
-    path = res / "fig2_to_failure.csv"
+    name = "fig2_to_failure" + ("_damage" if args.damage_control else "")
+    path = res / f"{name}.csv"
     if path.exists():
         old = pd.read_csv(path)
         df = pd.concat([old[~old.crack.isin(args.only)], df], ignore_index=True)
     df.to_csv(path, index=False)
-    plot(df, res / "fig2_to_failure.png")
+    plot(df, res / f"{name}.png")
     for crack, g in df.groupby("crack"):
         i = g.force.idxmax()
         print(f"{crack}: peak {g.force[i]:.3f} N/mm at λ = {g.stretch[i]:.4f}; last λ = {g.stretch.iloc[-1]:.4f}, "

@@ -1,4 +1,5 @@
-"""Small meshes for tests that need no gmsh geometry."""
+"""Test helpers: small meshes that need no gmsh geometry, meshed layer cases, the Griffith onset
+measurement, and a run killed by SIGKILL and started again."""
 
 import numpy as np
 from mpi4py import MPI
@@ -118,3 +119,57 @@ def griffith_onset(tmpdir, eps, ratios, model="drucker-prager", precrack="geomet
     finally:
         pf.destroy()
     return last, ran, toughness
+
+
+MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1", "OMPI_MCA_btl": "^tcp"}
+
+
+def kill_and_rerun(case, tmp_path, condition, within, after_kill=lambda: True, launcher=(), relauncher=None):
+    """Run `solver phasefield` on `case` into tmp_path/killed (under `launcher`, e.g.
+    mpirun -n 2), SIGKILL every process of it as soon as `condition()` holds (polled every
+    0.05 s, for at most `within` seconds), as a node loss or a scheduler does, check
+    `after_kill()`, and run the same command again (under `relauncher` if given); returns that
+    second run's result."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    import yaml
+
+    cfg = tmp_path / "case.yaml"
+    cfg.write_text(yaml.safe_dump(case))
+    cmd = [*launcher, sys.executable, "-m", "solver", "phasefield", "--config", str(cfg), "--quiet",
+           "--out", str(tmp_path / "killed")]
+    env = {**os.environ, **MPI_ENV, "OPENBLAS_NUM_THREADS": "1"}
+    def processes():
+        return [int(p) for p in subprocess.run(["pgrep", "-f", str(cfg)], capture_output=True,
+                                               text=True).stdout.split()]
+
+    def kill_all():
+        # mpirun's ranks are not in its process group: each of them by its command line
+        for pid in [proc.pid, *processes()]:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+
+    proc = subprocess.Popen(cmd, env=env)
+    deadline = time.time() + within
+    while time.time() < deadline and proc.poll() is None:
+        if condition():
+            kill_all()
+            break
+        time.sleep(0.05)
+    proc.wait()
+    assert proc.returncode == -signal.SIGKILL, "the run ended before it could be killed"
+    for _ in range(50):
+        if not processes():
+            break
+        time.sleep(0.1)
+    assert not processes(), "processes of the killed run are still running"
+    assert after_kill(), "the killed run left a half-written result"
+    if relauncher is not None:
+        cmd = [*relauncher, *cmd[len(launcher):]]
+    return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=3 * within)

@@ -7,6 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from helpers import kill_and_rerun as _kill_and_rerun
 from solver.run.phasefield import run_phasefield
 
 SHORT = {"geometry": {"crack": "cross", "a": 0.1, "D": 4.0, "H": 1.0},
@@ -72,60 +73,6 @@ def test_pass_budget_ends_the_run_at_the_same_step_however_busy_the_machine(tmp_
     cut = pd.read_csv(tmp_path / "cut" / "history.csv")
     assert len(cut) == 2
     assert cut.force.to_numpy() == pytest.approx(full.force[:2].to_numpy(), rel=1e-12)
-
-
-MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1", "OMPI_MCA_btl": "^tcp"}
-
-
-def _kill_and_rerun(case, tmp_path, condition, within, after_kill=lambda: True, launcher=(), relauncher=None):
-    """Run `solver phasefield` on `case` into tmp_path/killed (under `launcher`, e.g.
-    mpirun -n 2), SIGKILL every process of it as soon as `condition()` holds (polled every
-    0.05 s, for at most `within` seconds), as a node loss or a scheduler does, check
-    `after_kill()`, and run the same command again (under `relauncher` if given); returns that
-    second run's result."""
-    import os
-    import signal
-    import subprocess
-    import sys
-    import time
-
-    import yaml
-
-    cfg = tmp_path / "case.yaml"
-    cfg.write_text(yaml.safe_dump(case))
-    cmd = [*launcher, sys.executable, "-m", "solver", "phasefield", "--config", str(cfg), "--quiet",
-           "--out", str(tmp_path / "killed")]
-    env = {**os.environ, **MPI_ENV, "OPENBLAS_NUM_THREADS": "1"}
-    def processes():
-        return [int(p) for p in subprocess.run(["pgrep", "-f", str(cfg)], capture_output=True,
-                                               text=True).stdout.split()]
-
-    def kill_all():
-        # mpirun's ranks are not in its process group: each of them by its command line
-        for pid in [proc.pid, *processes()]:
-            try:
-                os.kill(pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-
-    proc = subprocess.Popen(cmd, env=env)
-    deadline = time.time() + within
-    while time.time() < deadline and proc.poll() is None:
-        if condition():
-            kill_all()
-            break
-        time.sleep(0.05)
-    proc.wait()
-    assert proc.returncode == -signal.SIGKILL, "the run ended before it could be killed"
-    for _ in range(50):
-        if not processes():
-            break
-        time.sleep(0.1)
-    assert not processes(), "processes of the killed run are still running"
-    assert after_kill(), "the killed run left a half-written result"
-    if relauncher is not None:
-        cmd = [*relauncher, *cmd[len(launcher):]]
-    return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=3 * within)
 
 
 def test_killed_run_resumes_from_its_checkpoint(tmp_path):

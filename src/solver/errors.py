@@ -7,6 +7,8 @@ reason and the last converged load so that callers can record the failure as dat
 `Limit` (a SolveError) is raised when a run has used up a bound it was given, and is not
 retried with a smaller step: `TimeLimit` (wall time, status "timeout") and `PassLimit` (a
 number of staggered passes, status "budget": a bound that does not depend on the machine).
+`Unstable` (a Limit) tells a run that asked for it that a load step needs more staggered
+passes than it allows: the crack runs at fixed load, and the run goes on under damage control.
 """
 
 
@@ -42,3 +44,13 @@ class TimeLimit(Limit):
 class PassLimit(Limit):
     """The run's budget of staggered passes (all steps and attempts together) is used up."""
     status = "budget"
+
+
+class Unstable(Limit):
+    """A load step took more staggered passes than the solver's `damage_control_after`
+    (its state restored); `target` is the load it was aiming at."""
+    status = "unstable"
+
+    def __init__(self, reason, last_load=None, target=None):
+        super().__init__(reason, last_load)
+        self.target = target

@@ -30,7 +30,8 @@ PHASEFIELD_DEFAULTS = {
                "switch": "lagged", "max_newton": 50, "time_limit": 14400.0, "max_total_passes": None,
                "hold_broken": True, "refine_passes": 2, "monolithic_after": None, "linesearch": "l2",
                "predictor": "none", "reuse_jacobian": True, "u_rtol_passes": None,
-               "pass_newton": None},
+               "pass_newton": None, "damage_control": None, "damage_control_after": 30,
+               "max_path_steps": 400},
     "output": {"fields": True, "picture": True},
 }
 KINEMATICS = ("plane-strain", "axisymmetric")
@@ -98,6 +99,17 @@ def resolve_phasefield(given):
                         why="relative |F| tolerance of the u Newton while z still changes by much")
     checks.check_number(cfg, "solver.pass_newton", positive=True, integer=True, optional=True,
                         high=1000, why="u Newton iterations after a z update before it is halved")
+    checks.check_number(cfg, "solver.damage_control", positive=True, optional=True, high=checks.MAX_LENGTH,
+                        why="the damage added per path step, as the length (mm) of a crack on a "
+                            "symmetry line that holds it: ∫(z_n − z) dΩ = (2ε/3) × this")
+    checks.check_number(cfg, "solver.damage_control_after", positive=True, integer=True, high=100_000,
+                        why="staggered passes of a load step before the run goes on under damage control")
+    checks.check_number(cfg, "solver.max_path_steps", positive=True, integer=True, high=1_000_000,
+                        why="path steps under damage control before the run ends (status budget)")
+    if sv["damage_control"] is not None and sv["damage_control_after"] >= sv["max_passes"]:
+        raise InputError("solver.damage_control_after", sv["damage_control_after"],
+                         f"below solver.max_passes = {sv['max_passes']}, or a load step fails before "
+                         "the run goes on under damage control")
     checks.check_number(cfg, "solver.refine_passes", integer=True, low=0, high=5,
                         why="solves again from λ = 1, refined where the crack left the mesh")
     for key, value in (("solver.hold_broken", sv["hold_broken"]), ("solver.reuse_jacobian", sv["reuse_jacobian"]),

@@ -1,6 +1,7 @@
 """The finite-element solvers on dolfinx: mixed u–p hyperelasticity (`elasticity`), the
 J-integral (`jintegral`, its q-domains in `jdomains`), the staggered phase-field solver
-(`phasefield`, its options in `staggered`, `anderson`), the load stepping they share
+(`phasefield`, its options in `staggered`, `anderson`; its damage-controlled path steps in
+`pathfollow`), the load stepping they share
 (`loading`, `assembly`), the det F > 0 check of Newton's states (`admissibility`), what a
 failed ramp's last state looks like (`diagnosis`), meshes with named groups (`domain`,
 `meshmetrics`), boundary conditions (`conditions`), and `compat`, the one place that knows

@@ -26,7 +26,7 @@ from petsc4py import PETSc
 import dolfinx.fem as fem
 import dolfinx.fem.petsc as fpetsc
 
-from ..errors import Limit, PassLimit, SolveError, TimeLimit
+from ..errors import Limit, PassLimit, SolveError, TimeLimit, Unstable
 from ..physics.fracture import BROKEN
 from ..physics.materials import bulk_degradation
 from ..physics.nucleation import nominal_stresses
@@ -266,13 +266,12 @@ class PhaseFieldSolver:
         interval = self.monolithic_after
         next_try = interval
         loose = False   # this pass's u to u_rtol_passes only: the last pass changed z by much
+        stalled = self.options.damage_control_after
         for k in range(1, self.max_passes + 1):
-            if self.deadline is not None and time.perf_counter() > self.deadline:
-                raise TimeLimit(f"wall-time limit reached in pass {k} of the step to λ−1 = {t:.5g}",
-                                self.current_load)
-            if self.max_total_passes is not None and self.passes_used >= self.max_total_passes:
-                raise PassLimit(f"{self.passes_used} staggered passes used, in pass {k} of the step to "
-                                f"λ−1 = {t:.5g}", self.current_load)
+            self._check_budget(k, t)
+            if stalled is not None and k > stalled:
+                raise Unstable(f"the step to λ−1 = {t:.5g} took more than {stalled} staggered passes",
+                               self.current_load, target=t)
             self.passes_used += 1
             u_its = self._solve_u(t, accel, self.options.u_rtol_passes if loose else None)
             self.stats["u_newton"] += u_its
@@ -309,6 +308,15 @@ class PhaseFieldSolver:
                 self.z.x.scatter_forward()
         raise SolveError(f"staggered iterations did not converge in {self.max_passes} "
                          f"passes (last max|Δz| = {change:.2g})", self.current_load)
+
+    def _check_budget(self, k, t):
+        """Raise TimeLimit or PassLimit before pass k of the step to t if a bound is used up."""
+        if self.deadline is not None and time.perf_counter() > self.deadline:
+            raise TimeLimit(f"wall-time limit reached in pass {k} of the step to λ−1 = {t:.5g}",
+                            self.current_load)
+        if self.max_total_passes is not None and self.passes_used >= self.max_total_passes:
+            raise PassLimit(f"{self.passes_used} staggered passes used, in pass {k} of the step to "
+                            f"λ−1 = {t:.5g}", self.current_load)
 
     def _coupled_newton(self, t, k):
         """Try the monolithic Newton from the current iterate (after pass k); True when it

@@ -28,7 +28,10 @@ class StaggeredOptions:
     A step converges only on a pass whose u was solved to the full tolerance, so the fixed
     point and its test are those of exact passes; the loose passes only get there sooner;
     pass_newton: the u Newton iterations after a z update before that update is halved (the
-    last halving gets the full budget; None: the full budget, max_newton, every time)."""
+    last halving gets the full budget; None: the full budget, max_newton, every time);
+    damage_control_after: a load step that needs more passes raises `Unstable` (its state
+    restored), so that the caller goes on under damage control (`solver.fem.pathfollow`;
+    None: never)."""
 
     irreversibility: str = "strict"
     tol_z: float = 1e-4
@@ -43,6 +46,7 @@ class StaggeredOptions:
     monolithic_after: int = None
     u_rtol_passes: float = None
     pass_newton: int = None
+    damage_control_after: int = None
 
     def __post_init__(self):
         for key, allowed in (("irreversibility", IRREVERSIBILITY), ("acceleration", ACCELERATIONS),

@@ -1,2 +1,3 @@
 """The run drivers: one skeleton (`driver`) that J-curve (`jcurve`) and phase-field
-(`phasefield`) runs fill in, from a resolved case to a result folder."""
+(`phasefield`, with the rules of `resolution` and `pathcontrol`) runs fill in, from a resolved
+case to a result folder."""

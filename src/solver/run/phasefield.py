@@ -16,18 +16,20 @@ Output directory:
   z.png            z on the reference and on the deformed configuration (serial runs)
   mesh.msh         the mesh of the run (the last one, when the run was refined)
 
-A crack that leaves the mesh that resolves ε is handled by the rules of `run.resolution`.
+A crack that leaves the mesh that resolves ε is handled by the rules of `run.resolution`; a
+crack that runs at fixed load, under `solver.damage_control`, by those of `run.pathcontrol`.
 """
 
 import math
 import shutil
+import time
 
 import numpy as np
 from mpi4py import MPI
 
 from ..cases import jcurve as jcurve_case
 from ..cases.phasefield import crack_segments, layer_geometry, resolve_phasefield
-from ..errors import InputError, PassLimit
+from ..errors import InputError, PassLimit, Unstable
 from ..fem import compat as C
 from ..fem.meshmetrics import distance_to_segments, longest_edges
 from ..fem.phasefield import PhaseFieldSolver
@@ -39,6 +41,7 @@ from ..plots.common import fixed
 from ..plots.zfield import picture
 from .driver import Run, Stop, execute
 from .driver import record_invalid as _record_invalid
+from .pathcontrol import DamageControlRules
 from .resolution import ResolutionRules
 
 COLUMNS = ["stretch", "force", "elastic_energy", "dissipated_energy", "extent_x", "extent_y",
@@ -77,7 +80,7 @@ def force_peak(rows):
     return {"stretch": rows[i]["stretch"], "force": rows[i]["force"], "passed": i < len(rows) - 1}
 
 
-class PhaseFieldRun(ResolutionRules, Run):
+class PhaseFieldRun(DamageControlRules, ResolutionRules, Run):
     kind, table, sidecar_name = "phasefield", "history.csv", "phasefield.json"
 
     def prepare(self, out_dir):
@@ -126,9 +129,9 @@ class PhaseFieldRun(ResolutionRules, Run):
             switch=sc["switch"], hold_broken=sc["hold_broken"], max_iterations=sc["max_newton"],
             monolithic_after=sc["monolithic_after"], linesearch=sc["linesearch"],
             predictor=sc["predictor"], reuse_jacobian=sc["reuse_jacobian"],
-            u_rtol_passes=sc["u_rtol_passes"], pass_newton=sc["pass_newton"], axisymmetric=axisymmetric)
+            u_rtol_passes=sc["u_rtol_passes"], pass_newton=sc["pass_newton"], axisymmetric=axisymmetric,
+            damage_control_after=None if sc["damage_control"] is None else sc["damage_control_after"])
         if sc["time_limit"] is not None:
-            import time
             pf.deadline = time.perf_counter() + sc["time_limit"]
         pf.max_total_passes = sc["max_total_passes"]
         if cfg["stop"]["arm_growth"] is not None:
@@ -229,9 +232,14 @@ class PhaseFieldRun(ResolutionRules, Run):
                 self._resume_damage()     # resumed: the checkpoint's record of the damage so far
             self._stop_if_grown(self.rows[-1])
             self._stop_if_past_peak()
+        if self.path_since is not None:     # resumed under damage control
+            return self._follow_path(progress)
         todo = [lam - 1.0 for lam in jcurve_case.stretches(self.cfg) if lam - 1.0 > pf.current_load + 1e-12]
-        pf.ramp(todo, lambda t, st: self._record(t, st, progress),
-                max_cutbacks=self.cfg["solver"]["max_cutbacks"])
+        try:
+            pf.ramp(todo, lambda t, st: self._record(t, st, progress),
+                    max_cutbacks=self.cfg["solver"]["max_cutbacks"])
+        except Unstable as err:
+            self._switch_to_damage_control(err, progress)
 
     def limit_reason(self, err):
         if isinstance(err, PassLimit):
@@ -274,6 +282,7 @@ class PhaseFieldRun(ResolutionRules, Run):
                                      running and running.get("running_arm") and
                                      {"stretch": running["stretch"], "arm": running["running_arm"]}),
                 "running_step": running, "nucleated_elsewhere": self.nucleated,
+                "damage_control": self.path_since,
                 "force_peak": force_peak(self.rows),
                 "failed_step": getattr(self, "failed_step", None), "kinematics": self.cfg["kinematics"],
                 "force_unit": self.force_unit, "nucleation": self.nuc.describe(), "h_paths": self.h,
