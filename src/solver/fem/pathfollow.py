@@ -127,9 +127,8 @@ class DamageControl:
         the current load). Raises SolveError (state restored) after `max_halvings`."""
         pf = self.pf
         el = pf.elastic
-        start = (el.save(), pf.z.x.array.copy(), pf.z_u.x.array.copy())
-        here = (pf.current_load, el.w.x.array[: len(el.x.array)].copy(), pf.z.x.array.copy())
-        self._history = (self._history + [here])[-2:]
+        start = (el.save(), pf.z.x.array.copy())       # (x, history, load), z: converged, z_u = z
+        self._history = (self._history + [(pf.current_load, start[0][0], start[1])])[-2:]
         target, halvings = self._next, 0
         while True:
             t = self._predict(min(1.0, target / self._last), guess)
@@ -137,12 +136,13 @@ class DamageControl:
                 k, t = self._passes(t, target)
                 break
             except Limit:
-                self._restore(start)
+                pf._restore(*start)
                 raise
             except SolveError as err:
-                self._restore(start)
+                extent = pf.broken_extent()      # of the failed attempt's last iterate
+                pf._restore(*start)
                 if halvings == self.max_halvings:
-                    pf.failed_extent = pf._attempt_extent    # what the failed run says it saw
+                    pf.failed_extent = extent    # what the failed run says it saw
                     raise SolveError(f"{err.reason}; gave up after {halvings} halvings of the damage "
                                      f"increment (to {target:.3g})", pf.current_load) from None
                 log.debug("path step with increment %.3g failed (%s); halved", target, err.reason)
@@ -161,14 +161,6 @@ class DamageControl:
             self._next = target
         self.stats["steps"] += 1
         return k
-
-    def _restore(self, start):
-        pf = self.pf
-        saved, z, z_u = start
-        pf.elastic.rollback(saved)
-        pf.z.x.array[:] = z
-        pf.z.x.scatter_forward()
-        pf.z_u.x.array[:] = z_u
 
     def _predict(self, r, guess):
         """Set (u, z) to the secant extrapolation of the last two path states by r (shortened
@@ -201,7 +193,6 @@ class DamageControl:
             pf._update_switch()
         accel = Anderson(pf.anderson_depth, comm) if pf.acceleration == "anderson" else None
         pf._damping = 1.0
-        pf._attempt_extent = pf.broken_extent()
         weight = LOAD_WEIGHT if comm.rank == 0 else None   # t is one entry, held by rank 0
         for k in range(1, pf.max_passes + 1):
             if not t > 0:
@@ -219,11 +210,11 @@ class DamageControl:
             else:
                 t_new = self._root(t, w_k, z_old, target)
             change = comm.allreduce(float(np.abs(pf.z.x.array[:n] - z_old[:n]).max(initial=0.0)), op=MPI.MAX)
-            log.debug("path pass %d: λ−1 %.7g → %.7g, max|Δz| = %.3g, damage %.4g of %.4g", k, t, t_new,
-                      change, self.damage(), target)
+            if log.isEnabledFor(logging.DEBUG):
+                log.debug("path pass %d: λ−1 %.7g → %.7g, max|Δz| = %.3g, damage %.4g of %.4g", k, t,
+                          t_new, change, self.damage(), target)
             # (no `on_pass`: its rules end a load step whose crack runs at fixed λ; a path step
             # adds a bounded damage, and is tabled and checked once it has converged)
-            pf._attempt_extent = tuple(map(max, pf._attempt_extent, pf.broken_extent()))
             if k > 1 and change < pf.tol_z and abs(t_new - t) < LOAD_TOL:
                 self._set_w(w_k * (t_new / t))
                 return k, t_new

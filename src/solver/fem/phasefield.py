@@ -354,10 +354,7 @@ class PhaseFieldSolver:
                                      f"(max_growth {self.max_growth:g} mm)", self.current_load)
         except SolveError:
             self.failed_extent = tuple(map(max, self.failed_extent or (0.0, 0.0), self._attempt_extent))
-            self.z.x.array[:] = z_start
-            self.z.x.scatter_forward()
-            self.z_u.x.array[:] = z_start
-            self.elastic.rollback(u_start)   # u, its predictor history and the load
+            self._restore(u_start, z_start)
             raise
         self.elastic.solve(t)    # equilibrium at the final z (one or two Newton iterations)
         self.z_u.x.array[:] = self.z.x.array
@@ -367,6 +364,14 @@ class PhaseFieldSolver:
         self.last_iterations = k
         self.stats["passes"] += k
         return k
+
+    def _restore(self, u_saved, z):
+        """Back to a converged state: u (`elastic.save()`: u, its predictor history and the
+        load) and z, which u was in equilibrium with."""
+        self.z.x.array[:] = z
+        self.z.x.scatter_forward()
+        self.z_u.x.array[:] = z
+        self.elastic.rollback(u_saved)
 
     def ramp(self, targets, on_target=None, **options):
         """Solve each load of `targets` with cut-backs (`solver.fem.loading.ramp`). When the
