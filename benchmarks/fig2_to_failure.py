@@ -16,6 +16,7 @@ fig2_to_failure.png (force and dissipated energy against λ).
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/fig2_to_failure.py --out DIR   # runs both, in parallel
     .venv/bin/python benchmarks/fig2_to_failure.py --out DIR --collect                  # only tabulate DIR
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/fig2_to_failure.py --out DIR --damage-control 0.05
+    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/fig2_to_failure.py --out DIR --damage-control 0.05 --refine-below 0.5
 
 With `--only horizontal` (or vertical) only that crack is run or tabulated; the other crack's
 rows of the CSV are kept as they are.
@@ -38,11 +39,15 @@ CRACKS = ("horizontal", "vertical")
 REFINE = {"horizontal": [[0.0, 0.0, 5.0, 0.0]], "vertical": None}
 
 
-def case(crack, damage_control=None):
+def case(crack, damage_control=None, refine_below=None):
     solver = {"time_limit": None, "max_passes": 4000, "max_total_passes": 40000}
     if damage_control:
         solver.update(damage_control=damage_control, max_passes=400, max_path_steps=1000)
-    return {"geometry": {"D": 10.0, "H": 1.0, "crack": crack, "a": 0.1, "refine": REFINE[crack]},
+    refine = REFINE[crack]
+    if refine_below:        # the run refines wherever damage goes: growth paths only to start
+        solver.update(refine_below=refine_below, refine_passes=5)
+        refine = None
+    return {"geometry": {"D": 10.0, "H": 1.0, "crack": crack, "a": 0.1, "refine": refine},
             "material": {"law": "neo-hookean", "mu": 1.0, "nu": 0.4995},
             "fracture": {"Gc": 0.1, "sigma_ts": 1.0, "sigma_hs": 2.0, "eps": 0.02, "h_over_eps": 0.33,
                          "volumetric": "tension"},
@@ -51,12 +56,12 @@ def case(crack, damage_control=None):
             "output": {"fields": False, "picture": True}}
 
 
-def run(out, cracks, damage_control=None):
+def run(out, cracks, damage_control=None, refine_below=None):
     out.mkdir(parents=True, exist_ok=True)
     procs = []
     for crack in cracks:
         cfg = out / f"{crack}.yaml"
-        cfg.write_text(yaml.safe_dump(case(crack, damage_control)))
+        cfg.write_text(yaml.safe_dump(case(crack, damage_control, refine_below)))
         env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
         with open(out / f"{crack}.log", "w") as log:
             procs.append(subprocess.Popen([sys.executable, "-m", "solver", "phasefield", "--config", str(cfg),
@@ -112,14 +117,18 @@ def main():
     ap.add_argument("--damage-control", type=float, default=None, metavar="MM",
                     help="go on under damage control (solver.damage_control, e.g. 0.05 mm) once a "
                          "load step needs more than 30 passes; results as fig2_to_failure_damage.*")
+    ap.add_argument("--refine-below", type=float, default=None, metavar="Z",
+                    help="both cracks refined on their growth paths only, and wherever z falls below Z "
+                         "in cells that do not resolve ε (solver.refine_below, e.g. 0.5; up to 5 "
+                         "meshes); results with the suffix _refined")
     args = ap.parse_args()
     if not args.collect:
-        run(args.out, args.only, args.damage_control)
+        run(args.out, args.only, args.damage_control, args.refine_below)
     keep = ["crack", "stretch", "force", "elastic_energy", "dissipated_energy", "growth_H", "growth_V",
             "passes", "status", "reason"]
     res = ROOT / "benchmarks" / "results"
     df = collect(args.out, args.only)[keep]
-    name = "fig2_to_failure" + ("_damage" if args.damage_control else "")
+    name = "fig2_to_failure" + ("_damage" if args.damage_control else "") + ("_refined" if args.refine_below else "")
     path = res / f"{name}.csv"
     if path.exists():
         old = pd.read_csv(path)

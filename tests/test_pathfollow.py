@@ -84,15 +84,23 @@ def test_a_run_killed_under_damage_control_resumes_under_it(followed, tmp_path):
     """SIGKILL once the first path step is checkpointed, the same command again: the run
     resumes under damage control (not with a load step to the next stretch), counts the path
     steps before the kill against solver.max_path_steps, and ends with the rows of the
-    uninterrupted run (to the staggered tolerance)."""
+    uninterrupted run (to the staggered tolerance), taking the same passes in every step. The
+    checkpoint of that path step holds what the next one depends on: the predictor's other
+    point (the state the switch went on from) and the increments."""
     import json
 
     from helpers import kill_and_rerun
 
     side, hist, _ = followed
     first_path_step = tmp_path / ".killed.checkpoint" / f"step-{side['damage_control']['row'] + 1:06d}"
-    res = kill_and_rerun(CASE, tmp_path, first_path_step.exists, within=300,
-                         after_kill=lambda: not (tmp_path / "killed").exists())
+    saved = {}
+
+    def after_kill():
+        saved.update(json.loads((first_path_step / "state.json").read_text())["meta"]["path_control"])
+        saved["arrays"] = sorted(np.load(next(first_path_step.glob("*.npz"))).files)
+        return not (tmp_path / "killed").exists()
+
+    res = kill_and_rerun(CASE, tmp_path, first_path_step.exists, within=300, after_kill=after_kill)
     assert res.returncode == 1 and "solver: case budget: 3 path steps" in res.stderr, res.stderr[-2000:]
     resumed = json.loads((tmp_path / "killed" / "phasefield.json").read_text())
     assert resumed["resumed_from"] is not None and resumed["resumed_from"] < 1.32
@@ -100,6 +108,10 @@ def test_a_run_killed_under_damage_control_resumes_under_it(followed, tmp_path):
     again = pd.read_csv(tmp_path / "killed" / "history.csv")
     assert list(again.stretch) == pytest.approx(list(hist.stretch), abs=1e-5)
     assert again.force.values == pytest.approx(hist.force.values, rel=1e-4)
+    assert list(again.passes) == list(hist.passes) and list(again.cutbacks) == list(hist.cutbacks)
+    increment = INCREMENT * 2.0 * CASE["fracture"]["eps"] / 3.0
+    assert saved["t"] == pytest.approx(0.32) and saved["last"] == saved["next"] == pytest.approx(increment)
+    assert {"path_w", "path_z"} <= set(saved["arrays"]), saved
 
 
 @pytest.mark.mpi

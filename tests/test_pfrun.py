@@ -213,9 +213,9 @@ def _natural_rubber_case(refine):
             "output": {"fields": False, "picture": False}}
 
 
-def _natural_rubber(refine, out):
-    """That run into `out`: (sidecar, history)."""
-    side = run_phasefield(_natural_rubber_case(refine), out, progress=None)
+def _natural_rubber(refine, out, solver=None):
+    """That run into `out` (with the `solver` keys given): (sidecar, history)."""
+    side = run_phasefield({**_natural_rubber_case(refine), "solver": solver or {}}, out, progress=None)
     return side, pd.read_csv(out / "history.csv")
 
 
@@ -270,6 +270,25 @@ def test_a_crack_nucleated_off_the_refined_mesh_is_refined_and_the_run_stays_ok(
     first, first_hand = df[df.min_z < 0.5].iloc[0], hand[hand.min_z < 0.5].iloc[0]
     assert first.stretch == first_hand.stretch
     assert np.hypot(first.min_z_x - first_hand.min_z_x, first.min_z_y - first_hand.min_z_y) < 2 * h
+    assert df.force.values == pytest.approx(hand.force.values, rel=5e-3)
+    grown = hand.growth_V > 0
+    assert df.growth_V[grown].values == pytest.approx(hand.growth_V[grown].values, rel=0.05)
+
+
+def test_damage_in_coarse_cells_is_refined_before_it_breaks(natural_rubber, natural_rubber_auto, tmp_path):
+    """With solver.refine_below = 0.5 the same mid-plane-only mesh is given up on as soon as
+    z < 0.5 in its coarse cells (λ = 1.1, min z = 0.24 there), one step before its broken zone
+    (z < 0.05) gets there at λ = 1.105, and goes on from the same step (λ = 1.07). It ends `ok`
+    with the history of the mesh refined by hand, to the tolerances of the default rule's test
+    (measured: force 0.08 %, height of the broken zone 2.7 %)."""
+    side, df = _natural_rubber(MID_PLANE_ONLY, tmp_path / "z05", solver={"refine_below": 0.5})
+    assert side["status"] == "ok", side["reason"]
+    meshes = side["refinement"]["meshes"]
+    assert len(meshes) == 1 and meshes[0]["last_stretch"] == pytest.approx(1.1)
+    assert natural_rubber_auto[0]["refinement"]["meshes"][0]["last_stretch"] == pytest.approx(1.105)
+    assert meshes[0]["went_on_from"] == pytest.approx(1.07)
+    assert "damage (z < 0.5, solver.refine_below) reached a cell of h" in meshes[0]["reason"]
+    hand = natural_rubber[1]
     assert df.force.values == pytest.approx(hand.force.values, rel=5e-3)
     grown = hand.growth_V > 0
     assert df.growth_V[grown].values == pytest.approx(hand.growth_V[grown].values, rel=0.05)

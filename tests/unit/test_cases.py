@@ -54,6 +54,8 @@ SHORT = {"geometry": {"crack": "cross", "a": 0.1, "D": 4.0, "H": 1.0},
     ({"solver": {"damage_control_after": 2.5}}, "solver.damage_control_after"),
     ({"solver": {"max_path_steps": 0}}, "solver.max_path_steps"),
     ({"solver": {"damage_control": 0.05, "max_passes": 30}}, "solver.damage_control_after"),
+    ({"solver": {"refine_below": 0.01}}, "solver.refine_below"),
+    ({"solver": {"refine_below": 1.0}}, "solver.refine_below"),
     ({"fracture": {"eta_kappa": "match"}}, "fracture.eta_kappa"),
     ({"fracture": {"eta_kappa": 0.0}}, "fracture.eta_kappa"),
 ])

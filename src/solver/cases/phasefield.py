@@ -28,7 +28,7 @@ PHASEFIELD_DEFAULTS = {
     "stop": {"arm_growth": None, "force_drop": None},
     "solver": {"tol_z": 1e-4, "max_passes": 200, "acceleration": "anderson", "max_cutbacks": 8,
                "switch": "lagged", "max_newton": 50, "time_limit": 14400.0, "max_total_passes": None,
-               "hold_broken": True, "refine_passes": 2, "monolithic_after": None, "linesearch": "l2",
+               "hold_broken": True, "refine_passes": 2, "refine_below": 0.05, "monolithic_after": None, "linesearch": "l2",
                "predictor": "none", "reuse_jacobian": True, "u_rtol_passes": None,
                "pass_newton": None, "damage_control": None, "damage_control_after": 30,
                "max_path_steps": 400},
@@ -112,6 +112,9 @@ def resolve_phasefield(given):
                          "the run goes on under damage control")
     checks.check_number(cfg, "solver.refine_passes", integer=True, low=0, high=5,
                         why="solves again from λ = 1, refined where the crack left the mesh")
+    checks.check_number(cfg, "solver.refine_below", low=0.05, high=0.999,
+                        why="z below which damage in a cell longer than ε/2 is not resolved: the run "
+                            "goes on on a mesh refined there")
     for key, value in (("solver.hold_broken", sv["hold_broken"]), ("solver.reuse_jacobian", sv["reuse_jacobian"]),
                        ("output.fields", cfg["output"]["fields"]), ("output.picture", cfg["output"]["picture"])):
         if not isinstance(value, bool):

@@ -20,7 +20,12 @@ damage, its field is not yet localised there, and the constraint would ask for a
 The prediction extrapolates (t, u, z) from the last two path states (the secant predictor of
 path following). A step that fails is tried again with half the increment; after a step that
 needed no halving the next one doubles it, back up to the given increment, and beyond it, up
-to MAX_GROWTH times, after an easy step.
+to MAX_GROWTH times, after an easy step, but not past CEILING times an increment that failed
+lately (the ceiling rises by RELAX per step that needs no halving): without it every doubling
+failed in turn and cost a failed attempt each.
+
+What the next step depends on (the predictor's last state, the increments, the root's slope)
+is `state()`, which a run checkpoints so that a resumed run takes the same path steps.
 """
 
 import logging
@@ -47,6 +52,9 @@ MAX_ROOT_EVALUATIONS = 12
 #: MAX_GROWTH times the given one (damage that spreads over coarse cells, or grows at a
 #: nearly fixed λ, would need many steps of the given increment)
 EASY, MAX_GROWTH = 10, 8.0
+#: after a halving the increment stays below CEILING × the one that failed; the ceiling rises
+#: by RELAX per step without a halving
+CEILING, RELAX = 0.75, 1.25
 
 
 class DamageControl:
@@ -66,6 +74,7 @@ class DamageControl:
         self._last = self.increment   # the increment the last step took
         self._next = self.increment   # the increment the next step tries first
         self._slope = None        # d(damage)/dt of the last root, mm² per unit load
+        self._ceiling = np.inf    # the increment stays below this (lowered by a failure)
         self.stats = {"steps": 0, "halvings": 0, "root_z_solves": 0}
 
     # ------------------------------------------------------------------ the damage and its root
@@ -156,11 +165,30 @@ class DamageControl:
         pf.stats["passes"] += k
         self._last = target
         if not halvings:    # back towards the given increment, beyond it after an easy step
-            self._next = min(2.0 * target, (MAX_GROWTH if k <= EASY else 1.0) * self.increment)
+            self._next = min(2.0 * target, (MAX_GROWTH if k <= EASY else 1.0) * self.increment, self._ceiling)
+            self._ceiling *= RELAX
         else:
-            self._next = target
+            self._next, self._ceiling = target, CEILING * 2.0 * target
         self.stats["steps"] += 1
         return k
+
+    def state(self):
+        """(meta, arrays): what the next step depends on besides the converged state, JSON-able
+        and this rank's arrays ("path_w" over the w dofs, "path_z" over the z dofs: the last
+        step's start, the predictor's other point; empty before the first step)."""
+        meta = {"last": self._last, "next": self._next, "slope": self._slope,
+                "ceiling": None if np.isinf(self._ceiling) else self._ceiling}
+        if not self._history:
+            return meta, {}
+        t, w, z = self._history[-1]
+        return {**meta, "t": t}, {"path_w": w, "path_z": z}
+
+    def take_up(self, meta, arrays):
+        """Go on from a `state()` saved after a step (arrays: this rank's, localized)."""
+        self._last, self._next, self._slope = meta["last"], meta["next"], meta["slope"]
+        self._ceiling = np.inf if meta["ceiling"] is None else meta["ceiling"]
+        if "t" in meta:
+            self._history = [(meta["t"], arrays["path_w"].copy(), arrays["path_z"].copy())]
 
     def _predict(self, r, guess):
         """Set (u, z) to the secant extrapolation of the last two path states by r (shortened

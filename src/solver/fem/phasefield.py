@@ -422,7 +422,7 @@ class PhaseFieldSolver:
         return self._keys
 
     #: the arrays of a saved state (and of what a run saves beside it) over the w or the z dofs
-    W_ARRAYS, Z_ARRAYS = ("w",), ("z", "z_step", "damaged_at")
+    W_ARRAYS, Z_ARRAYS = ("w", "path_w"), ("z", "z_step", "damaged_at", "path_z")
 
     def localize(self, parts):
         """This rank's `state()` arrays from `parts`, the arrays saved by every rank of a run on
@@ -583,10 +583,10 @@ class PhaseFieldSolver:
         ey = float(d[:, 1].max()) if d.size else 0.0
         return (self.comm.allreduce(ex, op=MPI.MAX), self.comm.allreduce(ey, op=MPI.MAX))
 
-    def broken_cell_size(self):
-        """(h, x, y): the longest edge (mm) among the cells with a broken vertex (z < 0.05) and
-        the centre of that cell (mm); (0, nan, nan) when nothing is broken."""
-        broken = (self.z.x.array[self._cell_dofs] < BROKEN).any(axis=1)
+    def broken_cell_size(self, below=BROKEN):
+        """(h, x, y): the longest edge (mm) among the cells with a broken vertex (z < `below`,
+        by default 0.05) and the centre of that cell (mm); (0, nan, nan) when there is none."""
+        broken = (self.z.x.array[self._cell_dofs] < below).any(axis=1)
         local = (0.0, np.nan, np.nan)
         if broken.any():
             i = np.flatnonzero(broken)[np.argmax(self._cell_h[broken])]

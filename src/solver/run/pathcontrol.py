@@ -4,7 +4,8 @@ load) is undone, and the run goes on in path steps that each add a prescribed da
 an unknown that may fall (`solver.fem.pathfollow`). The path steps are tabled as the load steps
 are. A run resumed from its checkpoint goes on under the control it was killed in; a mesh
 refined where the crack went takes damage control up again only if the step it goes on from
-was a path step.
+was a path step. What the next path step depends on (the predictor's last state, the
+increments) is checkpointed with each path step, so that a resumed run takes the same steps.
 """
 
 import time
@@ -20,6 +21,9 @@ BROKEN_FORCE = 0.02
 
 class DamageControlRules:
     path_since = None     # under damage control from: {"row", "stretch", "reason"}
+    path = None           # the DamageControl of this mesh's path steps
+    _path_meta = None     # a resumed checkpoint's DamageControl.state() meta ...
+    _saved_path = {}      # ... and this rank's arrays of it (taken up in setup)
 
     def _switch_to_damage_control(self, err, progress):
         """Go on under damage control after `err` (an `Unstable` load step, undone)."""
@@ -34,7 +38,11 @@ class DamageControlRules:
         ends the run; at most solver.max_path_steps of them (status budget)."""
         pf, sv, fr = self.pf, self.cfg["solver"], self.cfg["fracture"]
         # a crack on a symmetry line of the model holds (2ε/3) of damage per unit length
-        path = DamageControl(pf, sv["damage_control"] * 2.0 * fr["eps"] / 3.0, max_halvings=sv["max_cutbacks"])
+        self.path = path = DamageControl(pf, sv["damage_control"] * 2.0 * fr["eps"] / 3.0,
+                                         max_halvings=sv["max_cutbacks"])
+        if self._path_meta is not None and self.resumed is not None:    # resumed on this mesh
+            path.take_up(self._path_meta, self._saved_path)
+        self._path_meta, self._saved_path = None, {}
         t_end = jcurve_case.stretches(self.cfg)[-1] - 1.0
         while pf.current_load < t_end - 1e-12:
             steps = len(self.rows) - self.path_since["row"]      # also those before a resume
@@ -61,13 +69,21 @@ class DamageControlRules:
                              f"{self._refined()}")
 
     def resume_state(self):
-        return {**super().resume_state(), "path": self.path_since}
+        meta = {**super().resume_state(), "path": self.path_since}
+        if self.path is not None:
+            meta["path_control"] = self.path.state()[0]
+        return meta
 
     def restore_state(self, meta):
         super().restore_state(meta)
-        self.path_since = meta.get("path")
+        self.path_since, self._path_meta = meta.get("path"), meta.get("path_control")
+
+    def _checkpoint(self, load, state):
+        extra = {} if self.path is None else self.path.state()[1]
+        super()._checkpoint(load, {**state, **extra})
 
     def _refine_where_damaged(self, stop, progress):
+        self.path = None        # its predictor's states are of the old mesh
         super()._refine_where_damaged(stop, progress)
         if self.path_since is not None and len(self.rows) <= self.path_since["row"]:
             self.path_since = None      # the new mesh goes on from a load-controlled step

@@ -37,7 +37,6 @@ from ..io.checkpoint import Checkpoint
 from ..layer.cracks import FORCE_FACTOR
 from ..physics.fracture import PhaseFieldModel
 from ..physics.nucleation import make_nucleation, patch_factors
-from ..plots.common import fixed
 from ..plots.zfield import picture
 from .driver import Run, Stop, execute
 from .driver import record_invalid as _record_invalid
@@ -141,6 +140,7 @@ class PhaseFieldRun(DamageControlRules, ResolutionRules, Run):
             arrays = self.take_up(parts)
             self.resumed = (self.rows, load, arrays)
             self._saved_damage = (arrays.pop("damaged_at", None), self._saved_damage[1])
+            self._saved_path = {k: arrays.pop(k) for k in ("path_w", "path_z") if k in arrays}
             pf.restore(load, **arrays)
         a = 0.0 if cfg["geometry"]["crack"] == "none" else cfg["geometry"]["a"]
         self.crack_a = (a, a)
@@ -171,7 +171,7 @@ class PhaseFieldRun(DamageControlRules, ResolutionRules, Run):
         return arrays
 
     def _record(self, t, st, progress):
-        pf, fr = self.pf, self.cfg["fracture"]
+        pf = self.pf
         ex, ey = pf.broken_extent()
         gh, gv, lead = arm_growth(self.crack_a, ex, ey)
         e = pf.energies()
@@ -190,13 +190,7 @@ class PhaseFieldRun(DamageControlRules, ResolutionRules, Run):
         state = pf.state()
         self._track_damage(state=state)
         self._checkpoint(t, state)
-        if h_broken > fr["eps"] / 2.0:
-            # the crack has left the mesh that resolves ε (an unstable run past the refined
-            # path, or a crack nucleated elsewhere): what follows would be the mesh's, not ε's
-            raise Stop("unresolved", f"at λ = {row['stretch']:.5g} the broken zone reached a cell of h = "
-                       f"{h_broken:.3g} mm at (x, y) = ({fixed(hx, 3)}, {fixed(hy, 3)}) mm, which does not "
-                       f"resolve ε = {fr['eps']:g} mm (h <= ε/2 needed); the rows up to here "
-                       f"are kept; refine there (geometry.refine, geometry.path_length)")
+        self._stop_if_unresolved(row, (h_broken, hx, hy))
         self._stop_if_nucleated(row)
         self._stop_if_grown(row)
         self._stop_if_past_peak()

@@ -1,9 +1,11 @@
-"""What a phase-field run does when its crack leaves the mesh that resolves ε (the broken zone
-reaches a cell longer than ε/2: an unstable run past the refined path, or a crack nucleated
-elsewhere) or the pre-crack, so that no result is the coarse mesh's:
+"""What a phase-field run does when its crack leaves the mesh that resolves ε (the broken zone,
+or damage below solver.refine_below, reaches a cell longer than ε/2: an unstable run past the
+refined path, a crack nucleated elsewhere, a diffuse damage zone in coarse cells) or the
+pre-crack, so that no result is the coarse mesh's:
 
 * refined where the crack went: the case goes on on a mesh that also has h = (h/ε)·ε over
-  the cells longer than ε/2 where z < REFINE_BELOW and a margin around them
+  the cells longer than ε/2 where z < REFINE_BELOW (or solver.refine_below, if higher) and
+  a margin around them
   (`solver.layer.refinement`), up to `solver.refine_passes` times. It goes on from the last
   tabled step at which the old mesh's coarse cells (longer than ε/2) that the added paths
   refine (their design size at most FINER times the old one) were still intact (z ≥ INTACT
@@ -43,6 +45,7 @@ from mpi4py import MPI
 
 from ..errors import InputError
 from ..layer.refinement import cell_points, damage_paths, design_sizes, path_sizes
+from ..physics.fracture import BROKEN
 from ..plots.common import fixed
 from .driver import Stop
 
@@ -154,6 +157,24 @@ class ResolutionRules:
                          f"and the damage {how} (unstable growth; that step's state is not converged and "
                          f"not in the table){self._refined()}")
 
+    def _stop_if_unresolved(self, row, broken):
+        """End the mesh's run (`unresolved`: refined by `run.resolution`) once the broken zone
+        (`broken`: its largest cell (h, x, y), mm), or damage below solver.refine_below, has
+        reached a cell longer than ε/2: the crack has left the mesh that resolves ε (an unstable
+        run past the refined path, a crack nucleated elsewhere, a diffuse zone in coarse cells),
+        and what follows would be the mesh's, not ε's."""
+        eps, below = self.cfg["fracture"]["eps"], self.cfg["solver"]["refine_below"]
+        what = "the broken zone"
+        h, x, y = broken
+        if h <= eps / 2.0 and below > BROKEN:
+            h, x, y = self.pf.broken_cell_size(below)
+            what = f"damage (z < {below:g}, solver.refine_below)"
+        if h > eps / 2.0:
+            raise Stop("unresolved", f"at λ = {row['stretch']:.5g} {what} reached a cell of h = "
+                       f"{h:.3g} mm at (x, y) = ({fixed(x, 3)}, {fixed(y, 3)}) mm, which does not "
+                       f"resolve ε = {eps:g} mm (h <= ε/2 needed); the rows up to here "
+                       f"are kept; refine there (geometry.refine, geometry.path_length)")
+
     def _nucleated_text(self, e):
         return (f"a crack nucleated away from the pre-crack, at (x, y) = ({fixed(e['x'], 3)}, {fixed(e['y'], 3)}) mm "
                 f"(broken over {fixed(e['size_x'], 3)} × {fixed(e['size_y'], 3)} mm), before either arm grew by "
@@ -223,8 +244,8 @@ class ResolutionRules:
         # only where the old mesh does not resolve ε: re-refining the fringe of a resolved
         # crack's diffuse zone would make the new mesh differ there from the step it went on
         # from, and push that step back to where the fringe began to damage
-        mine = cell_points(pf.damaged_cells(REFINE_BELOW, longer_than=self.cfg["fracture"]["eps"] / 2.0),
-                           plateau / 4.0)
+        below = max(REFINE_BELOW, self.cfg["solver"]["refine_below"])
+        mine = cell_points(pf.damaged_cells(below, longer_than=self.cfg["fracture"]["eps"] / 2.0), plateau / 4.0)
         damaged = np.concatenate(self.comm.allgather(mine))
         try:
             paths = damage_paths(damaged, h, plateau, geom.bounds())
@@ -256,7 +277,7 @@ class ResolutionRules:
         if self.nucleated is not None and self.nucleated["stretch"] > record["went_on_from"]:
             self.nucleated = None            # seen after the step the new mesh goes on from
         if progress:
-            progress(f"the crack left the mesh that resolves ε at λ = {record['last_stretch']:.4f}; going "
+            progress(f"the damage left the mesh that resolves ε at λ = {record['last_stretch']:.4f}; going "
                      f"on from λ = {record['went_on_from']:.4f} on a mesh refined where it went "
                      f"({len(paths)} paths{', the state carried over' if self.rows else ''})")
 
