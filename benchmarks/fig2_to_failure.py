@@ -11,7 +11,8 @@ goes on in path steps of that damage (solver.damage_control), in which λ may fa
 
 Writes benchmarks/results/fig2_to_failure.csv (both histories: stretch, force, dissipated and
 elastic energy, arm growths, passes, with the run's status and reason in every row) and
-fig2_to_failure.png (force and dissipated energy against λ).
+fig2_to_failure.png (force and dissipated energy against λ); with `--refine-below` also the
+phase field of each run's latest state (…_z_<crack>.png).
 
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/fig2_to_failure.py --out DIR   # runs both, in parallel
     .venv/bin/python benchmarks/fig2_to_failure.py --out DIR --collect                  # only tabulate DIR
@@ -29,6 +30,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import yaml
 
@@ -102,10 +104,50 @@ def plot(df, path):
                    xytext=(0, 6), ha="center", fontsize=8)
     a.set(xlabel="stretch λ", ylabel="force (N/mm)", title="force (whole layer, per unit depth)")
     b.set(xlabel="stretch λ", ylabel="dissipated energy (N)", title="phase-field dissipation")
+    a.margins(y=0.1)        # room for the peak labels
     for ax in (a, b):
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
     fig.savefig(path, dpi=130)
+
+
+def latest_z(out, crack):
+    """(X (n, 2) mm, triangles, z, λ) of the run's latest state: its final fields
+    (snapshot.npz) once it has ended, else the newest step of its checkpoint (the arrays of a
+    serial run, z at the mesh nodes that the checkpoint's dof keys name)."""
+    done = out / f"out-{crack}"
+    if (done / "snapshot.npz").exists():
+        snap = np.load(done / "snapshot.npz")
+        lam = pd.read_csv(done / "history.csv").stretch.iloc[-1]
+        return snap["X"], snap["tri"], snap["z"], lam
+    import meshio
+
+    ckpt = out / f".out-{crack}.checkpoint"
+    step = sorted(ckpt.glob("step-*[0-9]"))[-1]
+    arrays, msh = np.load(step / "rank0.npz"), meshio.read(ckpt / "mesh.msh")
+    z = np.ones(len(msh.points))
+    z[arrays["keys_z"].astype(int)] = arrays["z"]
+    lam = json.loads((step / "state.json").read_text())["rows"][-1]["stretch"]
+    return msh.points[:, :2], msh.cells_dict["triangle"], z, lam
+
+
+def draw_damage(out, cracks, path):
+    """z over the model (x = 0..D/2, y = 0..H/2) of each crack's latest state, one panel each."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import matplotlib.tri as mtri
+
+    fig, axes = plt.subplots(len(cracks), 1, figsize=(10.5, 2.2 * len(cracks) + 0.6), constrained_layout=True,
+                             squeeze=False)
+    for ax, crack in zip(axes[:, 0], cracks):
+        X, tri, z, lam = latest_z(out, crack)
+        c = ax.tricontourf(mtri.Triangulation(X[:, 0], X[:, 1], tri), np.clip(z, 0.0, 1.0),
+                           levels=np.linspace(0.0, 1.0, 11), cmap="inferno")
+        ax.set(aspect="equal", xlim=(0.0, 5.0), ylim=(0.0, 0.5), xlabel="x (mm)", ylabel="y (mm)",
+               title=f"{crack}-only crack, λ = {lam:.4f}: phase field z (mid-plane y = 0, plate y = 0.5)")
+    fig.colorbar(c, ax=axes[:, 0], label="z (1 intact, 0 broken)")
+    fig.savefig(path, dpi=120)
 
 
 def main():
@@ -135,6 +177,8 @@ def main():
         df = pd.concat([old[~old.crack.isin(args.only)], df], ignore_index=True)
     df.to_csv(path, index=False)
     plot(df, res / f"{name}.png")
+    if args.refine_below:       # where the bulk damage is that the refinement follows
+        draw_damage(args.out, args.only, res / f"{name}_z_{'_'.join(args.only)}.png")
     for crack, g in df.groupby("crack"):
         i = g.force.idxmax()
         print(f"{crack}: peak {g.force[i]:.3f} N/mm at λ = {g.stretch[i]:.4f}; last λ = {g.stretch.iloc[-1]:.4f}, "
