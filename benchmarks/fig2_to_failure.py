@@ -112,14 +112,12 @@ def plot(df, path):
 
 
 def latest_z(out, crack):
-    """(X (n, 2) mm, triangles, z, λ) of the run's latest state: its final fields
-    (snapshot.npz) once it has ended, else the newest step of its checkpoint (the arrays of a
-    serial run, z at the mesh nodes that the checkpoint's dof keys name)."""
+    """({X (n, 2) mm, z, tri}, λ) of the run's latest state: its final fields (snapshot.npz)
+    once it has ended, else the newest step of its checkpoint (the arrays of a serial run, z at
+    the mesh nodes that the checkpoint's dof keys name)."""
     done = out / f"out-{crack}"
     if (done / "snapshot.npz").exists():
-        snap = np.load(done / "snapshot.npz")
-        lam = pd.read_csv(done / "history.csv").stretch.iloc[-1]
-        return snap["X"], snap["tri"], snap["z"], lam
+        return dict(np.load(done / "snapshot.npz")), pd.read_csv(done / "history.csv").stretch.iloc[-1]
     import meshio
 
     ckpt = out / f".out-{crack}.checkpoint"
@@ -128,7 +126,7 @@ def latest_z(out, crack):
     z = np.ones(len(msh.points))
     z[arrays["keys_z"].astype(int)] = arrays["z"]
     lam = json.loads((step / "state.json").read_text())["rows"][-1]["stretch"]
-    return msh.points[:, :2], msh.cells_dict["triangle"], z, lam
+    return {"X": msh.points[:, :2], "z": z, "tri": msh.cells_dict["triangle"]}, lam
 
 
 def draw_damage(out, cracks, path):
@@ -136,17 +134,17 @@ def draw_damage(out, cracks, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import matplotlib.tri as mtri
+
+    from solver.plots.zfield import draw_z
 
     fig, axes = plt.subplots(len(cracks), 1, figsize=(10.5, 2.2 * len(cracks) + 0.6), constrained_layout=True,
                              squeeze=False)
     for ax, crack in zip(axes[:, 0], cracks):
-        X, tri, z, lam = latest_z(out, crack)
-        c = ax.tricontourf(mtri.Triangulation(X[:, 0], X[:, 1], tri), np.clip(z, 0.0, 1.0),
-                           levels=np.linspace(0.0, 1.0, 11), cmap="inferno")
-        ax.set(aspect="equal", xlim=(0.0, 5.0), ylim=(0.0, 0.5), xlabel="x (mm)", ylabel="y (mm)",
+        snap, lam = latest_z(out, crack)
+        m = draw_z(ax, snap)
+        ax.set(xlim=(0.0, 5.0), ylim=(0.0, 0.5), xlabel="x (mm)", ylabel="y (mm)",
                title=f"{crack}-only crack, λ = {lam:.4f}: phase field z (mid-plane y = 0, plate y = 0.5)")
-    fig.colorbar(c, ax=axes[:, 0], label="z (1 intact, 0 broken)")
+    fig.colorbar(m, ax=axes[:, 0], label="z (1 intact, 0 broken)")
     fig.savefig(path, dpi=120)
 
 

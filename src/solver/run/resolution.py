@@ -164,11 +164,9 @@ class ResolutionRules:
         run past the refined path, a crack nucleated elsewhere, a diffuse zone in coarse cells),
         and what follows would be the mesh's, not ε's."""
         eps, below = self.cfg["fracture"]["eps"], self.cfg["solver"]["refine_below"]
-        what = "the broken zone"
-        h, x, y = broken
-        if h <= eps / 2.0 and below > BROKEN:
-            h, x, y = self.pf.broken_cell_size(below)
-            what = f"damage (z < {below:g}, solver.refine_below)"
+        # damage below refine_below includes the broken zone: its largest cell is the one to check
+        what, (h, x, y) = (("the broken zone", broken) if below <= BROKEN else
+                           (f"damage (z < {below:g}, solver.refine_below)", self.pf.broken_cell_size(below)))
         if h > eps / 2.0:
             raise Stop("unresolved", f"at λ = {row['stretch']:.5g} {what} reached a cell of h = "
                        f"{h:.3g} mm at (x, y) = ({fixed(x, 3)}, {fixed(y, 3)}) mm, which does not "
